@@ -1,0 +1,84 @@
+cmake_minimum_required(VERSION 3.25)
+project(dobshape VERSION 0.1.0 LANGUAGES CXX)
+
+# C++20, g++ 12 (Debian 12). Warnings always on; -Werror when DOBSHAPE_WERROR is ON
+# (the Makefile turns it on when CI=true).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(_werror_default OFF)
+if(DEFINED ENV{CI} AND "$ENV{CI}" STREQUAL "true")
+  set(_werror_default ON)
+endif()
+option(DOBSHAPE_WERROR "Treat warnings as errors" ${_werror_default})
+option(DOBSHAPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+set(DOBSHAPE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
+    -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
+if(DOBSHAPE_WERROR)
+  list(APPEND DOBSHAPE_WARNINGS -Werror)
+endif()
+if(DOBSHAPE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(Catch2 2 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 QUIET CONFIG)
+
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+# --- the synthesis library: one folder per concept under src/ -------------------
+file(GLOB_RECURSE DOBSHAPE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
+add_library(dobshape STATIC ${DOBSHAPE_SOURCES})
+target_include_directories(dobshape PUBLIC ${CMAKE_SOURCE_DIR}/src)
+target_link_libraries(dobshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_options(dobshape PRIVATE ${DOBSHAPE_WARNINGS})
+# Eigen's own headers trip -Wold-style-cast etc.; mark them as system headers.
+get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+target_include_directories(dobshape SYSTEM PUBLIC ${_eigen_inc})
+
+# --- the paper's case study, defined once -----------------------------------------
+file(GLOB DOBSHAPE_PAPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/paper_repro/lib/*.cpp)
+add_library(dobshape_paper STATIC ${DOBSHAPE_PAPER_SOURCES})
+target_include_directories(dobshape_paper PUBLIC ${CMAKE_SOURCE_DIR}/paper_repro/lib)
+target_link_libraries(dobshape_paper PUBLIC dobshape)
+target_compile_options(dobshape_paper PRIVATE ${DOBSHAPE_WARNINGS})
+target_compile_definitions(dobshape_paper PUBLIC
+  DOBSHAPE_PAPER_DIR="${CMAKE_SOURCE_DIR}/paper_repro")
+
+# --- one generator program per figure / table (paper_repro/gen_*.cpp) -----------------
+file(GLOB DOBSHAPE_GENERATORS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/paper_repro/gen_*.cpp)
+foreach(src ${DOBSHAPE_GENERATORS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE dobshape_paper)
+  target_compile_options(${name} PRIVATE ${DOBSHAPE_WARNINGS})
+endforeach()
+
+# The ledger checker: merges the generators' claims and compares verdicts.
+add_executable(ledger ${CMAKE_SOURCE_DIR}/paper_repro/ledger_main.cpp)
+target_link_libraries(ledger PRIVATE dobshape_paper)
+target_compile_options(ledger PRIVATE ${DOBSHAPE_WARNINGS})
+
+# --- tests: Catch2 2.13 through CTest ------------------------------------------------
+enable_testing()
+file(GLOB DOBSHAPE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
+add_executable(dobshape_tests ${DOBSHAPE_TEST_SOURCES})
+target_link_libraries(dobshape_tests PRIVATE dobshape_paper Catch2::Catch2)
+target_compile_options(dobshape_tests PRIVATE ${DOBSHAPE_WARNINGS})
+list(APPEND CMAKE_MODULE_PATH ${Catch2_DIR})
+include(Catch)
+catch_discover_tests(dobshape_tests)
+
+# --- benchmarks (make bench), never timed tests -------------------------------------
+file(GLOB DOBSHAPE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
+add_executable(dobshape_bench ${DOBSHAPE_BENCH_SOURCES})
+target_link_libraries(dobshape_bench PRIVATE dobshape_paper)
+target_compile_options(dobshape_bench PRIVATE ${DOBSHAPE_WARNINGS})

@@ -1,0 +1,112 @@
+#include "report/ledger.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "core/error.hpp"
+
+namespace dobshape::report {
+
+std::string verdict(const Claim& c) {
+    bool ok = false;
+    if (std::isfinite(c.reproduced) && std::isfinite(c.paper) && c.tolerance >= 0.0) {
+        switch (c.comparison) {
+            case Comparison::Within: ok = std::abs(c.reproduced - c.paper) <= c.tolerance; break;
+            case Comparison::AtMost: ok = c.reproduced <= c.paper + c.tolerance; break;
+            case Comparison::AtLeast: ok = c.reproduced >= c.paper - c.tolerance; break;
+        }
+    }
+    return ok ? "reproduced" : "not reproduced";
+}
+
+std::string to_string(Comparison c) {
+    switch (c) {
+        case Comparison::Within: return "within";
+        case Comparison::AtMost: return "at_most";
+        case Comparison::AtLeast: return "at_least";
+    }
+    return "within";
+}
+
+Comparison comparison_from_string(const std::string& s) {
+    if (s == "within") return Comparison::Within;
+    if (s == "at_most") return Comparison::AtMost;
+    if (s == "at_least") return Comparison::AtLeast;
+    throw InvalidArgument("ledger: unknown comparison '" + s + "'");
+}
+
+static nlohmann::json number(double v) {
+    // JSON has no NaN/Inf: write them as null so the file stays valid.
+    return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+nlohmann::json to_json(const Claim& c) {
+    return {{"id", c.id},
+            {"source", c.source},
+            {"quantity", c.quantity},
+            {"unit", c.unit},
+            {"paper", number(c.paper)},
+            {"reproduced", number(c.reproduced)},
+            {"tolerance", number(c.tolerance)},
+            {"tolerance_reason", c.tolerance_reason},
+            {"comparison", to_string(c.comparison)},
+            {"kind", c.kind},
+            {"verdict", verdict(c)},
+            {"expected_verdict", c.expected_verdict},
+            {"note", c.note}};
+}
+
+static double num_or_nan(const nlohmann::json& j) { return j.is_number() ? j.get<double>() : std::nan(""); }
+
+Claim claim_from_json(const nlohmann::json& j) {
+    Claim c;
+    c.id = j.at("id").get<std::string>();
+    c.source = j.value("source", "");
+    c.quantity = j.value("quantity", "");
+    c.unit = j.value("unit", "");
+    c.paper = num_or_nan(j.at("paper"));
+    c.reproduced = num_or_nan(j.at("reproduced"));
+    c.tolerance = num_or_nan(j.at("tolerance"));
+    c.tolerance_reason = j.value("tolerance_reason", "");
+    c.comparison = comparison_from_string(j.value("comparison", "within"));
+    c.kind = j.value("kind", "paper");
+    c.expected_verdict = j.at("expected_verdict").get<std::string>();
+    c.note = j.value("note", "");
+    return c;
+}
+
+void ClaimSet::add(Claim c) {
+    if (c.id.empty()) throw InvalidArgument("ledger: claim without id");
+    if (c.expected_verdict != "reproduced" && c.expected_verdict != "not reproduced")
+        throw InvalidArgument("ledger: claim '" + c.id + "' needs expected_verdict 'reproduced' or 'not reproduced'");
+    if (c.kind != "paper" && c.kind != "invariant")
+        throw InvalidArgument("ledger: claim '" + c.id + "' has unknown kind '" + c.kind + "'");
+    for (const auto& o : claims_)
+        if (o.id == c.id) throw InvalidArgument("ledger: duplicate claim id '" + c.id + "'");
+    claims_.push_back(std::move(c));
+}
+
+void ClaimSet::write(const std::string& path) const {
+    nlohmann::json arr = nlohmann::json::array();
+    for (const auto& c : claims_) arr.push_back(to_json(c));
+    write_file_atomically(path, nlohmann::json{{"claims", arr}}.dump(2) + "\n");
+}
+
+void write_file_atomically(const std::string& path, const std::string& text) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+        if (!f) throw std::runtime_error("cannot open '" + tmp + "' for writing");
+        f << text;
+        f.flush();
+        if (!f) throw std::runtime_error("cannot write '" + tmp + "'");
+    }
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+        std::remove(tmp.c_str());
+        throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
+    }
+}
+
+}  // namespace dobshape::report
