@@ -1,0 +1,253 @@
+#include "lti/interconnect.hpp"
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+namespace dobshape {
+
+namespace {
+
+void same_ts(const StateSpace& a, const StateSpace& b, const char* op) {
+    if (a.Ts != b.Ts)
+        throw InvalidArgument(std::string(op) + ": sample times differ (" + std::to_string(a.Ts) + " vs " +
+                              std::to_string(b.Ts) + ")");
+}
+
+std::string dims(const StateSpace& g) { return std::to_string(g.ny()) + "x" + std::to_string(g.nu()); }
+
+MatrixXd blkdiag(const MatrixXd& a, const MatrixXd& b) {
+    MatrixXd m = MatrixXd::Zero(a.rows() + b.rows(), a.cols() + b.cols());
+    m.topLeftCorner(a.rows(), a.cols()) = a;
+    m.bottomRightCorner(b.rows(), b.cols()) = b;
+    return m;
+}
+
+}  // namespace
+
+StateSpace series(const StateSpace& G1, const StateSpace& G2) {
+    same_ts(G1, G2, "series");
+    if (G2.nu() != G1.ny())
+        throw InvalidArgument("series: G1 is " + dims(G1) + " but G2 is " + dims(G2) + " (inputs of G2 != outputs of G1)");
+    const Index n1 = G1.nx(), n2 = G2.nx();
+    MatrixXd A = MatrixXd::Zero(n1 + n2, n1 + n2);
+    A.topLeftCorner(n1, n1) = G1.A;
+    A.bottomLeftCorner(n2, n1) = G2.B * G1.C;
+    A.bottomRightCorner(n2, n2) = G2.A;
+    MatrixXd B(n1 + n2, G1.nu());
+    B << G1.B, G2.B * G1.D;
+    MatrixXd C(G2.ny(), n1 + n2);
+    C << G2.D * G1.C, G2.C;
+    return StateSpace(A, B, C, G2.D * G1.D, G1.Ts);
+}
+
+StateSpace parallel(const StateSpace& G1, const StateSpace& G2) {
+    same_ts(G1, G2, "parallel");
+    if (G1.nu() != G2.nu() || G1.ny() != G2.ny())
+        throw InvalidArgument("parallel: dimensions differ (" + dims(G1) + " vs " + dims(G2) + ")");
+    MatrixXd B(G1.nx() + G2.nx(), G1.nu());
+    B << G1.B, G2.B;
+    MatrixXd C(G1.ny(), G1.nx() + G2.nx());
+    C << G1.C, G2.C;
+    return StateSpace(blkdiag(G1.A, G2.A), B, C, G1.D + G2.D, G1.Ts);
+}
+
+StateSpace append(const StateSpace& G1, const StateSpace& G2) {
+    same_ts(G1, G2, "append");
+    return StateSpace(blkdiag(G1.A, G2.A), blkdiag(G1.B, G2.B), blkdiag(G1.C, G2.C), blkdiag(G1.D, G2.D), G1.Ts);
+}
+
+StateSpace vstack(const StateSpace& G1, const StateSpace& G2) {
+    same_ts(G1, G2, "vstack");
+    if (G1.nu() != G2.nu())
+        throw InvalidArgument("vstack: inputs differ (" + dims(G1) + " vs " + dims(G2) + ")");
+    MatrixXd B(G1.nx() + G2.nx(), G1.nu());
+    B << G1.B, G2.B;
+    MatrixXd D(G1.ny() + G2.ny(), G1.nu());
+    D << G1.D, G2.D;
+    return StateSpace(blkdiag(G1.A, G2.A), B, blkdiag(G1.C, G2.C), D, G1.Ts);
+}
+
+StateSpace hstack(const StateSpace& G1, const StateSpace& G2) {
+    same_ts(G1, G2, "hstack");
+    if (G1.ny() != G2.ny())
+        throw InvalidArgument("hstack: outputs differ (" + dims(G1) + " vs " + dims(G2) + ")");
+    MatrixXd C(G1.ny(), G1.nx() + G2.nx());
+    C << G1.C, G2.C;
+    MatrixXd D(G1.ny(), G1.nu() + G2.nu());
+    D << G1.D, G2.D;
+    return StateSpace(blkdiag(G1.A, G2.A), blkdiag(G1.B, G2.B), C, D, G1.Ts);
+}
+
+StateSpace negate(const StateSpace& G) { return StateSpace(G.A, G.B, -G.C, -G.D, G.Ts); }
+
+StateSpace scale(const StateSpace& G, double k) {
+    if (!std::isfinite(k)) throw InvalidArgument("scale: factor is not finite");
+    return StateSpace(G.A, G.B, k * G.C, k * G.D, G.Ts);
+}
+
+StateSpace feedback(const StateSpace& G1, const StateSpace& G2, FeedbackSign sign) {
+    same_ts(G1, G2, "feedback");
+    if (G2.nu() != G1.ny() || G2.ny() != G1.nu())
+        throw InvalidArgument("feedback: G1 is " + dims(G1) + ", G2 must be " + std::to_string(G1.nu()) + "x" +
+                              std::to_string(G1.ny()) + " but is " + dims(G2));
+    const double s = static_cast<double>(static_cast<int>(sign));
+    // y = C1 x1 + D1 e, e = r + s (C2 x2 + D2 y)  =>  (I - s D1 D2) y = C1 x1 + D1 r + s D1 C2 x2
+    const Index ny = G1.ny();
+    const MatrixXd E = MatrixXd::Identity(ny, ny) - s * G1.D * G2.D;
+    Eigen::FullPivLU<MatrixXd> lu(E);
+    if (!lu.isInvertible() || lu.rcond() < 1e3 * std::numeric_limits<double>::epsilon())
+        throw NumericalFailure("feedback: I - sign*D1*D2 is singular (algebraic loop is ill-posed)");
+    const MatrixXd Ei = lu.inverse();
+    const Index n1 = G1.nx(), n2 = G2.nx();
+    // y = Cy [x1; x2] + Dy r
+    MatrixXd Cy(ny, n1 + n2);
+    Cy << Ei * G1.C, s * Ei * G1.D * G2.C;
+    const MatrixXd Dy = Ei * G1.D;
+    // e = r + s (C2 x2 + D2 y)
+    MatrixXd Ce = s * G2.D * Cy;
+    Ce.rightCols(n2) += s * G2.C;
+    const MatrixXd De = MatrixXd::Identity(G1.nu(), G1.nu()) + s * G2.D * Dy;
+    MatrixXd A = MatrixXd::Zero(n1 + n2, n1 + n2);
+    A.topLeftCorner(n1, n1) = G1.A;
+    A.topRows(n1) += G1.B * Ce;
+    A.bottomRightCorner(n2, n2) = G2.A;
+    A.bottomRows(n2) += G2.B * Cy;
+    MatrixXd B(n1 + n2, G1.nu());
+    B << G1.B * De, G2.B * Dy;
+    return StateSpace(A, B, Cy, Dy, G1.Ts);
+}
+
+StateSpace inverse(const StateSpace& G) {
+    if (G.nu() != G.ny()) throw InvalidArgument("inverse: system must be square, is " + dims(G));
+    Eigen::FullPivLU<MatrixXd> lu(G.D);
+    if (G.D.size() == 0 || !lu.isInvertible() || lu.rcond() < 1e3 * std::numeric_limits<double>::epsilon())
+        throw NumericalFailure("inverse: D is singular, the system is not biproper and has no proper inverse");
+    const MatrixXd Di = lu.inverse();
+    return StateSpace(G.A - G.B * Di * G.C, G.B * Di, -Di * G.C, Di, G.Ts);
+}
+
+StateSpace similarity(const StateSpace& G, const MatrixXd& T) {
+    if (T.rows() != G.nx() || T.cols() != G.nx())
+        throw InvalidArgument("similarity: T must be " + std::to_string(G.nx()) + "x" + std::to_string(G.nx()));
+    Eigen::PartialPivLU<MatrixXd> lu(T);
+    return StateSpace(lu.solve(G.A * T), lu.solve(G.B), G.C * T, G.D, G.Ts);
+}
+
+StateSpace balance(const StateSpace& G) {
+    const Index n = G.nx();
+    if (n == 0) return G;
+    MatrixXd A = G.A, B = G.B, C = G.C;
+    VectorXd d = VectorXd::Ones(n);
+    const double radix = 2.0;
+    bool converged = false;
+    for (int sweep = 0; sweep < 100 && !converged; ++sweep) {
+        converged = true;
+        for (Index i = 0; i < n; ++i) {
+            double c = 0.0, r = 0.0;
+            for (Index k = 0; k < n; ++k)
+                if (k != i) {
+                    c += std::abs(A(k, i));
+                    r += std::abs(A(i, k));
+                }
+            c += C.col(i).cwiseAbs().sum();
+            r += B.row(i).cwiseAbs().sum();
+            if (c == 0.0 || r == 0.0) continue;
+            double g = r / radix, f = 1.0;
+            const double s = c + r;
+            while (c < g) {
+                f *= radix;
+                c *= radix * radix;
+            }
+            g = r * radix;
+            while (c >= g) {
+                f /= radix;
+                c /= radix * radix;
+            }
+            if ((c + r) / f < 0.95 * s) {
+                converged = false;
+                d(i) *= f;
+                // x = T xn with T = diag(d): A -> T^-1 A T
+                A.col(i) *= f;
+                A.row(i) /= f;
+                C.col(i) *= f;
+                B.row(i) /= f;
+            }
+        }
+    }
+    return StateSpace(A, B, C, G.D, G.Ts);
+}
+
+namespace {
+
+/// Orthogonal controllability staircase: returns (Q, nc) with Q^T A Q block upper triangular
+/// and the first nc states controllable.
+std::pair<MatrixXd, Index> controllable_part(const MatrixXd& A, const MatrixXd& B, double tol) {
+    const Index n = A.rows();
+    MatrixXd Q = MatrixXd::Identity(n, n);
+    MatrixXd At = A, Bt = B;
+    Index nc = 0;
+    MatrixXd Bk = Bt;  // input block for the current step (rows nc..n)
+    while (nc < n) {
+        const Index rem = n - nc;
+        MatrixXd blk = (nc == 0) ? MatrixXd(Bt.bottomRows(rem)) : MatrixXd(Bk);
+        if (blk.cols() == 0) break;
+        Eigen::JacobiSVD<MatrixXd> svd(blk, Eigen::ComputeFullU);
+        Index r = 0;
+        for (Index i = 0; i < svd.singularValues().size(); ++i)
+            if (svd.singularValues()(i) > tol) ++r;
+        if (r == 0) break;
+        // rotate rows nc..n with U^T
+        const MatrixXd U = svd.matrixU();
+        MatrixXd P = MatrixXd::Identity(n, n);
+        P.bottomRightCorner(rem, rem) = U;
+        At = P.transpose() * At * P;
+        Bt = P.transpose() * Bt;
+        Q = Q * P;
+        // next input block: A(nc+r.., nc..nc+r)
+        const Index nnext = nc + r;
+        if (nnext >= n) {
+            nc = nnext;
+            break;
+        }
+        Bk = At.block(nnext, nc, n - nnext, r);
+        nc = nnext;
+    }
+    return {Q, nc};
+}
+
+}  // namespace
+
+MinrealResult minreal(const StateSpace& G, double rel_tol) {
+    MinrealResult res;
+    const Index n = G.nx();
+    const double eps = std::numeric_limits<double>::epsilon();
+    const double rt = rel_tol > 0.0 ? rel_tol : static_cast<double>(std::max<Index>(n, 1)) * eps * 1e3;
+    res.tolerance = rt;
+    if (n == 0) {
+        res.sys = G;
+        return res;
+    }
+    // controllability
+    MatrixXd AB(n, n + G.nu());
+    AB << G.A, G.B;
+    const double tolc = rt * std::max(AB.norm(), 1e-300);
+    auto [Qc, nc] = controllable_part(G.A, G.B, tolc);
+    MatrixXd A1 = (Qc.transpose() * G.A * Qc).topLeftCorner(nc, nc);
+    MatrixXd B1 = (Qc.transpose() * G.B).topRows(nc);
+    MatrixXd C1 = (G.C * Qc).leftCols(nc);
+    res.removed_uncontrollable = n - nc;
+    // observability by duality
+    MatrixXd AC(nc + G.ny(), nc);
+    AC << A1, C1;
+    const double tolo = rt * std::max(AC.norm(), 1e-300);
+    auto [Qo, no] = controllable_part(A1.transpose(), C1.transpose(), tolo);
+    MatrixXd A2 = (Qo.transpose() * A1 * Qo).topLeftCorner(no, no);
+    MatrixXd B2 = (Qo.transpose() * B1).topRows(no);
+    MatrixXd C2 = (C1 * Qo).leftCols(no);
+    res.removed_unobservable = nc - no;
+    res.sys = StateSpace(A2, B2, C2, G.D, G.Ts);
+    return res;
+}
+
+}  // namespace dobshape
