@@ -1,0 +1,162 @@
+#include "linalg/lyapunov.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <string>
+
+namespace dobshape {
+
+using Eigen::Index;
+using Eigen::MatrixXcd;
+using Eigen::MatrixXd;
+using Eigen::VectorXcd;
+using Eigen::VectorXd;
+using cd = std::complex<double>;
+
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+void check_square_pair(const char* fn, const MatrixXd& A, const MatrixXd& Q) {
+    const std::string f(fn);
+    if (A.rows() != A.cols())
+        throw InvalidArgument(f + ": A must be square, got " + std::to_string(A.rows()) + "x" +
+                              std::to_string(A.cols()));
+    if (Q.rows() != A.rows() || Q.cols() != A.rows())
+        throw InvalidArgument(f + ": Q must be " + std::to_string(A.rows()) + "x" + std::to_string(A.rows()) +
+                              " (as A), got " + std::to_string(Q.rows()) + "x" + std::to_string(Q.cols()));
+    if (!A.allFinite()) throw InvalidArgument(f + ": A contains NaN or Inf");
+    if (!Q.allFinite()) throw InvalidArgument(f + ": Q contains NaN or Inf");
+}
+
+bool is_symmetric(const MatrixXd& Q) {
+    const double scale = Q.size() ? Q.cwiseAbs().maxCoeff() : 0.0;
+    return (Q - Q.transpose()).cwiseAbs().maxCoeff() <= 100.0 * kEps * scale;
+}
+
+Eigen::ComplexSchur<MatrixXcd> schur_of(const char* fn, const MatrixXd& A) {
+    Eigen::ComplexSchur<MatrixXcd> cs(A.cast<cd>(), true);
+    if (cs.info() != Eigen::Success)
+        throw NumericalFailure(std::string(fn) + ": complex Schur iteration did not converge");
+    return cs;
+}
+
+MatrixXd finish(const MatrixXcd& U, const MatrixXcd& Y, bool symmetric) {
+    MatrixXd X = (U * Y * U.adjoint()).real();
+    if (symmetric) X = 0.5 * (X + X.transpose()).eval();
+    return X;
+}
+
+}  // namespace
+
+MatrixXd lyap(const MatrixXd& A, const MatrixXd& Q) {
+    check_square_pair("lyap", A, Q);
+    const Index n = A.rows();
+    if (n == 0) return MatrixXd(0, 0);
+    const auto cs = schur_of("lyap", A);
+    const MatrixXcd& T = cs.matrixT();
+    const MatrixXcd& U = cs.matrixU();
+    const VectorXcd lam = T.diagonal();
+
+    // Separation check: eigenvalues of the Sylvester operator are λi + λ̄j (equivalently
+    // λi + λj for real A, whose spectrum is closed under conjugation).
+    const double tol = 100.0 * static_cast<double>(n) * kEps * A.norm();
+    double sep = std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j < n; ++j) sep = std::min(sep, std::abs(lam(i) + std::conj(lam(j))));
+    if (!(sep > tol))
+        throw NumericalFailure("lyap: A has eigenvalues with lambda_i + lambda_j ~ 0 (min |lambda_i + lambda_j| = " +
+                               std::to_string(sep) + " <= " + std::to_string(tol) +
+                               "); the Lyapunov operator is singular");
+
+    // T Y + Y Tᴴ = -F, F = Uᴴ Q U. Column j: (T + conj(t_jj) I) y_j = -f_j - sum_{k>j} conj(T(j,k)) y_k.
+    MatrixXcd Y = -(U.adjoint() * Q.cast<cd>() * U);
+    VectorXcd rhs(n);
+    for (Index j = n - 1; j >= 0; --j) {
+        rhs = Y.col(j);
+        const Index m = n - 1 - j;
+        if (m > 0) rhs.noalias() -= Y.rightCols(m) * T.row(j).tail(m).adjoint();
+        const cd shift = std::conj(T(j, j));
+        for (Index i = n - 1; i >= 0; --i) {  // column-oriented back substitution
+            rhs(i) /= (T(i, i) + shift);
+            if (i > 0) rhs.head(i).noalias() -= T.col(i).head(i) * rhs(i);
+        }
+        Y.col(j) = rhs;
+    }
+    return finish(U, Y, is_symmetric(Q));
+}
+
+MatrixXd dlyap(const MatrixXd& A, const MatrixXd& Q) {
+    check_square_pair("dlyap", A, Q);
+    const Index n = A.rows();
+    if (n == 0) return MatrixXd(0, 0);
+    const auto cs = schur_of("dlyap", A);
+    const MatrixXcd& T = cs.matrixT();
+    const MatrixXcd& U = cs.matrixU();
+    const VectorXcd lam = T.diagonal();
+
+    const double nA = A.norm();
+    const double tol = 100.0 * static_cast<double>(n) * kEps * (1.0 + nA * nA);
+    double sep = std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < n; ++i)
+        for (Index j = 0; j < n; ++j) sep = std::min(sep, std::abs(1.0 - lam(i) * std::conj(lam(j))));
+    if (!(sep > tol))
+        throw NumericalFailure("dlyap: A has eigenvalues with lambda_i * lambda_j ~ 1 (min |1 - lambda_i conj(lambda_j)| = " +
+                               std::to_string(sep) + " <= " + std::to_string(tol) +
+                               "); the Stein operator is singular");
+
+    // T Y Tᴴ - Y = -F. Column j: (conj(t_jj) T - I) y_j = -f_j - T w, w = sum_{k>j} conj(T(j,k)) y_k.
+    MatrixXcd Y = -(U.adjoint() * Q.cast<cd>() * U);
+    VectorXcd rhs(n), w(n);
+    for (Index j = n - 1; j >= 0; --j) {
+        rhs = Y.col(j);
+        const Index m = n - 1 - j;
+        if (m > 0) {
+            w.noalias() = Y.rightCols(m) * T.row(j).tail(m).adjoint();
+            rhs.noalias() -= T.triangularView<Eigen::Upper>() * w;
+        }
+        const cd c = std::conj(T(j, j));
+        for (Index i = n - 1; i >= 0; --i) {
+            rhs(i) /= (c * T(i, i) - 1.0);
+            if (i > 0) rhs.head(i).noalias() -= (c * rhs(i)) * T.col(i).head(i);
+        }
+        Y.col(j) = rhs;
+    }
+    return finish(U, Y, is_symmetric(Q));
+}
+
+Gramians gramians(const StateSpace& sys) {
+    if (!sys.is_continuous())
+        throw NumericalFailure("gramians: the model is discrete-time (Ts > 0); continuous-time required");
+    if (!sys.is_stable()) throw NumericalFailure("gramians: the model is not asymptotically stable");
+    Gramians g;
+    g.P = lyap(sys.A, sys.B * sys.B.transpose());
+    g.Q = lyap(sys.A.transpose(), sys.C.transpose() * sys.C);
+    return g;
+}
+
+namespace {
+/// L with L Lᵀ = S for symmetric S ≥ 0 (up to rounding): L = V sqrt(max(Λ, 0)).
+MatrixXd psd_factor(const MatrixXd& S) {
+    Eigen::SelfAdjointEigenSolver<MatrixXd> es(S);
+    if (es.info() != Eigen::Success)
+        throw NumericalFailure("hankel_singular_values: symmetric eigen-decomposition failed");
+    const VectorXd lam = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
+    return es.eigenvectors() * lam.asDiagonal();
+}
+}  // namespace
+
+VectorXd hankel_singular_values(const StateSpace& sys) {
+    const Gramians g = gramians(sys);
+    if (sys.nx() == 0) return VectorXd(0);
+    const MatrixXd Lp = psd_factor(g.P);
+    const MatrixXd Lq = psd_factor(g.Q);
+    Eigen::JacobiSVD<MatrixXd> svd(Lq.transpose() * Lp);
+    VectorXd s = svd.singularValues();  // already descending
+    std::sort(s.data(), s.data() + s.size(), [](double a, double b) { return a > b; });
+    return s;
+}
+
+}  // namespace dobshape

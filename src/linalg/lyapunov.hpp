@@ -1,0 +1,80 @@
+#pragma once
+/// \file lyapunov.hpp
+/// \brief Lyapunov and Stein equations (Bartels–Stewart with a complex Schur form),
+///        Gramians and Hankel singular values of a stable continuous-time model.
+#include <Eigen/Dense>
+
+#include "core/error.hpp"
+#include "lti/state_space.hpp"
+
+namespace dobshape {
+
+/// \brief Solve the continuous Lyapunov equation  A X + X Aᵀ + Q = 0.
+///
+/// Mathematics: the operator X ↦ A X + X Aᵀ has eigenvalues λi + λj (λ = eig A); the
+/// equation has a unique solution iff no λi + λj = 0 (e.g. A stable). If Q = Qᵀ then
+/// X = Xᵀ, and for stable A and Q ≥ 0 also X ≥ 0.
+///
+/// Usage: `MatrixXd P = lyap(A, B * B.transpose());` (controllability Gramian),
+/// `lyap(A.transpose(), C.transpose() * C)` (observability Gramian).
+///
+/// Algorithm: Bartels & Stewart (1972) with a complex Schur form A = U T Uᴴ: the
+/// transformed equation T Y + Y Tᴴ = −Uᴴ Q U is solved column by column from the last
+/// one with shifted triangular back substitutions, then X = Re(U Y Uᴴ). Backward error
+/// O(n·eps·‖A‖·‖X‖); forward error additionally grows with 1/sep. Cost ≈ 25 n³ flops
+/// (Schur form) + O(n³) for the triangular solves.
+///
+/// \param A square real matrix (n×n), finite.
+/// \param Q real n×n right-hand side, finite (need not be symmetric).
+/// \returns X (n×n); exactly symmetric when Q is symmetric to 100·eps relative (max-norm).
+/// \throws InvalidArgument on non-square / mismatched / non-finite input.
+/// \throws NumericalFailure if some |λi + λj| ≤ 100·n·eps·‖A‖_F (the Sylvester operator is
+///         singular to working precision: below that level rounding errors in the Schur form
+///         are as large as the separation, so no digit of X would be reliable), or if the
+///         Schur iteration fails.
+Eigen::MatrixXd lyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
+
+/// \brief Solve the discrete Lyapunov (Stein) equation  A X Aᵀ − X + Q = 0.
+///
+/// Mathematics: the operator X ↦ A X Aᵀ − X has eigenvalues λi λj − 1; unique solution
+/// iff no λi λj = 1 (e.g. A Schur stable, |λ| < 1). Discrete Gramians:
+/// `dlyap(A, B Bᵀ)`, `dlyap(Aᵀ, Cᵀ C)`.
+///
+/// Algorithm: complex Schur form A = U T Uᴴ (Bartels–Stewart / Barraud 1977 style):
+/// T Y Tᴴ − Y = −Uᴴ Q U solved column by column from the last; cost O(n³).
+///
+/// \param A square real matrix (n×n), finite.
+/// \param Q real n×n right-hand side.
+/// \returns X; symmetric when Q is symmetric (as for lyap()).
+/// \throws InvalidArgument on malformed input.
+/// \throws NumericalFailure if some |1 − λi λ̄j| ≤ 100·n·eps·(1 + ‖A‖_F²) (singular Stein
+///         operator to working precision) or the Schur iteration fails.
+Eigen::MatrixXd dlyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
+
+/// Controllability and observability Gramians of a stable model.
+struct Gramians {
+    Eigen::MatrixXd P;  ///< controllability Gramian: A P + P Aᵀ + B Bᵀ = 0
+    Eigen::MatrixXd Q;  ///< observability Gramian:   Aᵀ Q + Q A + Cᵀ C = 0
+};
+
+/// \brief Gramians of a stable continuous-time model (two lyap() calls).
+/// \param sys continuous-time (Ts = 0), asymptotically stable model.
+/// \returns P and Q, both symmetric positive semidefinite.
+/// \throws NumericalFailure if sys is discrete or not stable, or a Lyapunov solve fails.
+Gramians gramians(const StateSpace& sys);
+
+/// \brief Hankel singular values σ1 ≥ σ2 ≥ ... ≥ 0 of a stable continuous-time model.
+///
+/// Mathematics: σi = sqrt(λi(P Q)). Computed by the square-root method (Laub, Heath,
+/// Paige & Ward 1987): with factors P = Lp Lpᵀ, Q = Lq Lqᵀ, σ = singular values of
+/// Lqᵀ Lp, which avoids the non-symmetric product P Q. The factors come from symmetric
+/// eigen-decompositions with negative rounding-level eigenvalues clipped to 0, so
+/// semidefinite (non-minimal) Gramians are tolerated. Example: 1/(s+1) has σ1 = 0.5.
+/// Cost: two Lyapunov solves, two symmetric eigen-decompositions and one SVD, all O(n³).
+///
+/// \param sys continuous-time stable model.
+/// \returns the nx Hankel singular values, sorted descending.
+/// \throws NumericalFailure as gramians().
+Eigen::VectorXd hankel_singular_values(const StateSpace& sys);
+
+}  // namespace dobshape
