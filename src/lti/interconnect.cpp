@@ -251,3 +251,73 @@ MinrealResult minreal(const StateSpace& G, double rel_tol) {
 }
 
 }  // namespace dobshape
+
+namespace dobshape {
+
+StateSpace lft(const StateSpace& P, const StateSpace& K) {
+    same_ts(P, K, "lft");
+    const Index nu = K.ny(), ny = K.nu();
+    if (nu > P.nu() || ny > P.ny())
+        throw InvalidArgument("lft: controller is " + dims(K) + " but plant is only " + dims(P));
+    const Index nw = P.nu() - nu, nz = P.ny() - ny, n = P.nx(), nk = K.nx();
+    const MatrixXd B1 = P.B.leftCols(nw), B2 = P.B.rightCols(nu);
+    const MatrixXd C1 = P.C.topRows(nz), C2 = P.C.bottomRows(ny);
+    const MatrixXd D11 = P.D.topLeftCorner(nz, nw), D12 = P.D.topRightCorner(nz, nu);
+    const MatrixXd D21 = P.D.bottomLeftCorner(ny, nw), D22 = P.D.bottomRightCorner(ny, nu);
+    Eigen::FullPivLU<MatrixXd> lu(MatrixXd::Identity(ny, ny) - D22 * K.D);
+    if (!lu.isInvertible() || lu.rcond() < 1e3 * std::numeric_limits<double>::epsilon())
+        throw NumericalFailure("lft: I - D22*Dk is singular (the interconnection is ill-posed)");
+    const MatrixXd E = lu.inverse();
+    // y = E (C2 x + D22 Ck xk + D21 w);  u = Ck xk + Dk y
+    MatrixXd Cy(ny, n + nk);
+    Cy << E * C2, E * D22 * K.C;
+    const MatrixXd Dy = E * D21;
+    MatrixXd Cu = K.D * Cy;
+    Cu.rightCols(nk) += K.C;
+    const MatrixXd Du = K.D * Dy;
+    MatrixXd A(n + nk, n + nk);
+    A.topLeftCorner(n, n) = P.A;
+    A.topRightCorner(n, nk).setZero();
+    A.bottomLeftCorner(nk, n).setZero();
+    A.bottomRightCorner(nk, nk) = K.A;
+    A.topRows(n) += B2 * Cu;
+    A.bottomRows(nk) += K.B * Cy;
+    MatrixXd B(n + nk, nw);
+    B << B1 + B2 * Du, K.B * Dy;
+    MatrixXd C = D12 * Cu;
+    C.leftCols(n) += C1;
+    const MatrixXd D = D11 + D12 * Du;
+    return StateSpace(A, B, C, D, P.Ts);
+}
+
+}  // namespace dobshape
+
+namespace dobshape {
+
+VectorXcd transmission_zeros(const StateSpace& G) {
+    if (G.nu() != G.ny()) throw InvalidArgument("transmission_zeros: system must be square");
+    const Index n = G.nx(), m = G.nu();
+    if (n == 0) return VectorXcd(0);
+    const double eps = std::numeric_limits<double>::epsilon();
+    Eigen::FullPivLU<MatrixXd> lu(G.D);
+    if (m > 0 && lu.isInvertible() && lu.rcond() > 1e3 * eps) {
+        Eigen::EigenSolver<MatrixXd> es(G.A - G.B * lu.solve(G.C), false);
+        return es.eigenvalues();
+    }
+    MatrixXd P(n + m, n + m), E = MatrixXd::Zero(n + m, n + m);
+    P << G.A, G.B, G.C, G.D;
+    E.topLeftCorner(n, n).setIdentity();
+    // balance the pencil's state part with the system's own power-of-two scaling
+    Eigen::GeneralizedEigenSolver<MatrixXd> ges(P, E, false);
+    std::vector<std::complex<double>> z;
+    for (Index i = 0; i < n + m; ++i) {
+        const std::complex<double> a = ges.alphas()[i];
+        const double b = ges.betas()[i];
+        if (std::abs(b) > 1e3 * eps * std::abs(a) && std::abs(b) > 0.0) z.push_back(a / b);
+    }
+    VectorXcd out(static_cast<Index>(z.size()));
+    for (std::size_t i = 0; i < z.size(); ++i) out[static_cast<Index>(i)] = z[i];
+    return out;
+}
+
+}  // namespace dobshape

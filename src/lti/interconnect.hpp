@@ -58,3 +58,22 @@ struct MinrealResult {
 MinrealResult minreal(const StateSpace& G, double rel_tol = 0.0);
 
 }  // namespace dobshape
+
+namespace dobshape {
+
+/// Lower linear fractional transformation F_l(P, K) with positive feedback u = K y:
+/// P has inputs [w; u] and outputs [z; y], where u has K.ny() entries and y has K.nu().
+/// \throws InvalidArgument on dimensions; NumericalFailure if I - D22 Dk is singular.
+StateSpace lft(const StateSpace& P, const StateSpace& K);
+
+}  // namespace dobshape
+
+namespace dobshape {
+
+/// Finite transmission zeros of a square system: eigenvalues of A − B D⁻¹ C when D is
+/// invertible, otherwise the finite generalized eigenvalues of the Rosenbrock pencil
+/// ([A B; C D], diag(I, 0)) by QZ (infinite ones, |β| ≤ 1e3·eps·|α|, dropped).
+/// \throws InvalidArgument for a non-square system.
+VectorXcd transmission_zeros(const StateSpace& G);
+
+}  // namespace dobshape

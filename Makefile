@@ -1,0 +1,83 @@
+# dobshape: the top-level driver. CMake builds (Release, in build/); Make runs the
+# generators, renders the figures and checks the ledger.
+#
+#   make figures   build, run every generator, render every figure, print the ledger
+#   make test      build and run the Catch2 suite through CTest
+#   make check     write build/ledger.json and build/ledger.md; fail on an unexpected verdict
+#   make bench     run the benchmarks, write build/bench.json
+#   make deps      install the Debian packages (apt-get)
+#   make test-slow the slow sweeps (Catch2 tag [.slow])
+
+BUILD   ?= build
+JOBS    ?= 2
+CMAKE   ?= cmake
+CMAKE_FLAGS ?=
+ifeq ($(CI),true)
+CMAKE_FLAGS += -DDOBSHAPE_WERROR=ON
+endif
+
+BIN     := $(BUILD)/bin
+DATA    := $(BUILD)/data
+CLAIMS  := $(BUILD)/claims
+FIGDIR  := $(BUILD)/figures
+
+# Every paper_repro/gen_*.cpp is a generator; it writes data under $(DATA) and its ledger
+# rows to $(CLAIMS)/<name>.json. Every figures/<fig>.gp renders $(FIGDIR)/<fig>.png/.pdf.
+GENERATORS := $(notdir $(basename $(wildcard paper_repro/gen_*.cpp)))
+GEN_STAMPS := $(addprefix $(CLAIMS)/,$(addsuffix .json,$(GENERATORS)))
+FIG_SCRIPTS := $(filter-out figures/style.gp,$(wildcard figures/*.gp))
+FIG_NAMES  := $(notdir $(basename $(FIG_SCRIPTS)))
+FIG_PNG    := $(addprefix $(FIGDIR)/,$(addsuffix .png,$(FIG_NAMES)))
+FIG_PDF    := $(addprefix $(FIGDIR)/,$(addsuffix .pdf,$(FIG_NAMES)))
+
+.DELETE_ON_ERROR:
+.PHONY: all deps build test test-slow generators figures check bench clean
+
+all: figures
+
+deps:
+	@.ci/deps.sh
+
+$(BUILD)/CMakeCache.txt:
+	@.ci/deps.sh --check || .ci/deps.sh
+	$(CMAKE) -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+build: $(BUILD)/CMakeCache.txt
+	@.ci/deps.sh --check || .ci/deps.sh
+	$(CMAKE) --build $(BUILD) -j$(JOBS)
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+test-slow: build
+	$(BIN)/dobshape_tests "[.slow]"
+
+# A generator's rows depend on its binary (rebuilt by CMake only when its sources change).
+$(CLAIMS)/%.json: $(BIN)/% | $(DATA) $(CLAIMS)
+	$(BIN)/$* --data $(DATA) --claims $@
+
+$(FIGDIR)/%.png: figures/%.gp figures/style.gp $(GEN_STAMPS) | $(FIGDIR)
+	gnuplot -c $< $(DATA) $@
+
+$(FIGDIR)/%.pdf: figures/%.gp figures/style.gp $(GEN_STAMPS) | $(FIGDIR)
+	gnuplot -c $< $(DATA) $@
+
+$(DATA) $(CLAIMS) $(FIGDIR):
+	mkdir -p $@
+
+
+generators: build
+	$(MAKE) --no-print-directory $(GEN_STAMPS)
+
+figures: generators
+	$(MAKE) --no-print-directory $(FIG_PNG) $(FIG_PDF)
+	$(BIN)/ledger --claims $(CLAIMS) --out $(BUILD) --no-fail
+
+check: generators
+	$(BIN)/ledger --claims $(CLAIMS) --out $(BUILD)
+
+bench: build
+	$(BIN)/dobshape_bench --out $(BUILD)/bench.json
+
+clean:
+	rm -rf $(BUILD)

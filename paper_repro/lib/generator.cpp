@@ -1,0 +1,54 @@
+#include "generator.hpp"
+
+#include <exception>
+#include <filesystem>
+#include <iostream>
+
+#include "core/error.hpp"
+
+namespace dobshape::paper {
+
+void GeneratorContext::write_data(const std::string& name, const std::string& text) const {
+    report::write_file_atomically(data_path(name), text);
+}
+
+int run_generator(int argc, char** argv, const std::string& name, const std::function<void(GeneratorContext&)>& body) {
+    GeneratorContext ctx;
+    std::string claims_path;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--data" && i + 1 < argc) {
+            ctx.data_dir = argv[++i];
+        } else if (a == "--claims" && i + 1 < argc) {
+            claims_path = argv[++i];
+        } else if (a == "--help" || a == "-h") {
+            std::cout << "usage: " << name << " --data DIR --claims FILE\n"
+                      << "  writes data files under DIR and ledger rows (JSON) to FILE\n";
+            return 0;
+        } else {
+            std::cerr << name << ": unknown argument '" << a << "' (see --help)\n";
+            return 2;
+        }
+    }
+    if (ctx.data_dir.empty() || claims_path.empty()) {
+        std::cerr << name << ": --data DIR and --claims FILE are required (see --help)\n";
+        return 2;
+    }
+    try {
+        std::filesystem::create_directories(ctx.data_dir);
+        body(ctx);
+        ctx.claims.write(claims_path);
+    } catch (const InvalidArgument& e) {
+        std::cerr << name << ": invalid input: " << e.what() << "\n";
+        return 2;
+    } catch (const NumericalFailure& e) {
+        std::cerr << name << ": numerical failure: " << e.what() << "\n";
+        return 1;
+    } catch (const std::exception& e) {
+        std::cerr << name << ": error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}
+
+}  // namespace dobshape::paper

@@ -1,0 +1,62 @@
+#pragma once
+/// \file loop_shaping.hpp
+/// \brief McFarlane–Glover H∞ loop-shaping synthesis: steps ③–⑤ of the paper's design
+///        procedure (Sec. 2.2) and Eq. (14).
+///
+/// **Feedback convention: positive feedback, u = K y**, as in the paper (Eq. 4: (I − G K)⁻¹),
+/// MATLAB/Octave `ncfsyn` and SLICOT SB10ID. A controller from here must be connected
+/// with FeedbackSign::Positive.
+#include "synthesis/ncf.hpp"
+
+namespace dobshape {
+
+/// Options of ncfsyn().
+struct LoopShapingOptions {
+    /// γ = gamma_factor · γ_min (step ④: "greater than γ_min by about 10%", so 1.1).
+    /// Must be ≥ 1; exactly 1 asks for the optimal controller, for which L of Eq. (14) is
+    /// singular, so values ≤ 1 + 1e-9 are rejected with a NumericalFailure by the formula.
+    double gamma_factor = 1.1;
+};
+
+/// A loop-shaping design for a plant G with weights W1 (input side) and W2 (output side).
+struct LoopShapingDesign {
+    StateSpace Gs;      ///< shaped plant W2 G W1 (Eq. 12)
+    NcfMargin margin;   ///< γ_min, ε_max, X, Z (Eqs. 5–6)
+    double gamma = 0.0; ///< γ used in Eq. (14)
+    StateSpace K_inf;   ///< K∞ of Eq. (14), for Gs, positive feedback
+    StateSpace K;       ///< K = W1 K∞ W2 (step ⑤), for G, positive feedback
+};
+
+/// Step ④ / Eq. (14): the central controller for the shaped plant Gs at a given γ:
+/// \f[ K_\infty = \left[\begin{array}{c|c} A + BF + H(C + DF) & H \\ \hline B^T X & -D^T \end{array}\right],\;
+///     F = -S^{-1}(D^T C + B^T X),\; L = (1-\gamma^2) I + XZ,\; H = \gamma^2 (L^T)^{-1} Z C^T. \f]
+/// \throws InvalidArgument if gamma is not finite or gamma < γ_min; NumericalFailure if L is
+///         (numerically) singular, i.e. gamma is too close to γ_min.
+StateSpace mcfarlane_glover(const StateSpace& Gs, const NcfMargin& margin, double gamma);
+
+/// The whole procedure: validates the weights (stable, minimum phase, square, minimal;
+/// strictly proper weights such as W_x1 of Eq. (13) are allowed), forms Gs = W2 G W1, computes the margin (step ③), K∞ at γ = factor·γ_min
+/// (step ④) and K = W1 K∞ W2 (step ⑤).
+/// \throws InvalidArgument for bad dimensions, a factor < 1, or weights that are unstable,
+///         non-minimum-phase or not minimal (the method needs stable, minimum-phase weights); NumericalFailure when a Riccati equation fails.
+LoopShapingDesign ncfsyn(const StateSpace& G, const StateSpace& W1, const StateSpace& W2,
+                         const LoopShapingOptions& opts = {});
+
+/// [K; I](I − G K)⁻¹ M̃⁻¹ of Eq. (4) as one state-space model, positive feedback.
+/// Realized without the modes of M̃⁻¹: with G = M̃⁻¹Ñ, (I − GK)⁻¹M̃⁻¹ = (M̃ − ÑK)⁻¹, which is
+/// the loop of G and K driven by w through x' = Ax + Bu − H R^{1/2} w, y = Cx + Du + R^{1/2} w
+/// (H, R of the factorization). A cascade M̃⁻¹ then T would carry near-cancelling modes at
+/// the plant poles and lose all accuracy at low frequency on the paper's stiff G_s.
+/// \pre f = normalized_lcf(G) for this very realization of G (checked: InvalidArgument).
+StateSpace robust_stability_tf(const StateSpace& G, const StateSpace& K, const LeftCoprimeFactors& f);
+
+/// The four-block [K; I](I − G K)⁻¹ [I G], positive feedback: equal in H∞ norm to Eq. (4)
+/// because [M̃ Ñ] is co-inner (the argument of Appendix A), and realized with closed-loop
+/// states only, so it is stable whenever the loop is.
+StateSpace four_block(const StateSpace& G, const StateSpace& K);
+
+/// Closed loop of G and K (positive feedback) as the map from output disturbance to y:
+/// (I − G K)⁻¹. Its A matrix holds the closed-loop poles.
+StateSpace output_sensitivity(const StateSpace& G, const StateSpace& K);
+
+}  // namespace dobshape
