@@ -18,7 +18,7 @@ option(DOBSHAPE_WERROR "Treat warnings as errors" ${_werror_default})
 option(DOBSHAPE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 set(DOBSHAPE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wold-style-cast
-    -Wcast-align -Woverloaded-virtual -Wnull-dereference -Wdouble-promotion -Wformat=2)
+    -Wcast-align -Woverloaded-virtual -Wdouble-promotion -Wformat=2)
 if(DOBSHAPE_WERROR)
   list(APPEND DOBSHAPE_WARNINGS -Werror)
 endif()

@@ -121,8 +121,8 @@ int main(int argc, char** argv) {
                             "achieved " + f(c.norm_eq4, 6) + " vs gamma " + f(c.gamma, 6)});
         for (auto [id, c] : {std::pair{"eps_routes_agree_dob", dob}, std::pair{"eps_routes_agree_x", x}})
             ctx.claims.add({id, "Eq. (5)", "eps_max by (1+rho(XZ))^-1/2 vs by the Hankel norm of [N M]", "", c.eps_max,
-                            c.eps_hankel, 1e-8,
-                            "two independent O(n^3) routes on well-conditioned factors: agree to ~1e-12; 1e-8 margin",
+                            c.eps_hankel, 1e-7,
+                            "Gramians of factors with time constants over 8 decades: relative error ~ eps * 1e8 ~ 2e-8; five times that",
                             Comparison::Within, "invariant", "reproduced", ""});
         for (auto [id, c] : {std::pair{"four_block_equals_eq4_dob", dob}, std::pair{"four_block_equals_eq4_x", x}})
             ctx.claims.add({id, "Eq. (4), App. A", "||Eq. (4)||_inf equals the four-block norm ([M N] co-inner)", "",

@@ -1,0 +1,75 @@
+#include "synthesis/dob.hpp"
+
+#include <string>
+
+#include "lti/interconnect.hpp"
+
+namespace dobshape {
+
+StateSpace q_filter(const StateSpace& G, const StateSpace& K_dob) {
+    if (G.nu() != G.ny()) throw InvalidArgument("q_filter: the plant must be square (Eq. 9 needs G^-1)");
+    if (K_dob.nu() != G.ny() || K_dob.ny() != G.nu())
+        throw InvalidArgument("q_filter: K_DOB must be " + std::to_string(G.nu()) + "x" + std::to_string(G.ny()));
+    const StateSpace KG = series(G, K_dob);  // K G
+    const Index m = G.nu();
+    // (I − KG)⁻¹ = feedback(I, KG, +);  Q = −KG (I − KG)⁻¹
+    const StateSpace Sin = feedback(StateSpace::gain(MatrixXd::Identity(m, m), G.Ts), KG, FeedbackSign::Positive);
+    return negate(series(Sin, KG));
+}
+
+MatrixXcd k_dob_from_q(const MatrixXcd& Q, const MatrixXcd& G) {
+    const Index m = Q.rows();
+    if (Q.cols() != m || G.rows() != m || G.cols() != m)
+        throw InvalidArgument("k_dob_from_q: Q and G must be square and of equal size");
+    const MatrixXcd I = MatrixXcd::Identity(m, m);
+    return -(I - Q).fullPivLu().solve(Q * G.fullPivLu().inverse());
+}
+
+StateSpace dob_controller(const StateSpace& G, const StateSpace& K_x, const StateSpace* K_dob, Fig3Reading reading) {
+    const Index ny = G.ny(), nu = G.nu();
+    if (K_x.nu() != ny || K_x.ny() != nu) throw InvalidArgument("dob_controller: K_x has the wrong dimensions");
+    // e = y − r from [r; y]
+    MatrixXd E(ny, 2 * ny);
+    E << -MatrixXd::Identity(ny, ny), MatrixXd::Identity(ny, ny);
+    const StateSpace err = StateSpace::gain(E, G.Ts);
+    MatrixXd Py(ny, 2 * ny);
+    Py << MatrixXd::Zero(ny, ny), MatrixXd::Identity(ny, ny);
+    const StateSpace pick_y = StateSpace::gain(Py, G.Ts);
+    StateSpace ux = series(err, K_x);  // u_x = K_x (y − r)
+    if (K_dob == nullptr) return ux;
+    if (K_dob->nu() != ny || K_dob->ny() != nu) throw InvalidArgument("dob_controller: K_DOB has the wrong dimensions");
+    const StateSpace udob = series(pick_y, *K_dob);  // K_DOB y
+    if (reading == Fig3Reading::InnerLoop) return parallel(ux, udob);
+    // Classical: (I − K_DOB G) u_x + K_DOB y
+    const StateSpace one_minus_KG =
+        parallel(StateSpace::gain(MatrixXd::Identity(nu, nu), G.Ts), negate(series(G, *K_dob)));
+    return parallel(series(ux, one_minus_KG), udob);
+}
+
+StateSpace dob_closed_loop(const StateSpace& G, const StateSpace& C) {
+    const Index ny = G.ny(), nu = G.nu(), n = G.nx();
+    if (C.nu() != 2 * ny || C.ny() != nu) throw InvalidArgument("dob_closed_loop: controller must map [r; y] to u");
+    // P: w = [r; d], u;  z = [y; u];  measurements [r; y] (the controller's inputs).
+    MatrixXd B(n, 2 * ny + nu);
+    B << MatrixXd::Zero(n, 2 * ny), G.B;
+    MatrixXd Cm(ny + nu + 2 * ny, n);
+    Cm << G.C, MatrixXd::Zero(nu, n), MatrixXd::Zero(ny, n), G.C;
+    MatrixXd D = MatrixXd::Zero(ny + nu + 2 * ny, 2 * ny + nu);
+    D.block(0, ny, ny, ny) = MatrixXd::Identity(ny, ny);             // y = G u + d
+    D.block(0, 2 * ny, ny, nu) = G.D;
+    D.block(ny, 2 * ny, nu, nu) = MatrixXd::Identity(nu, nu);        // z_u = u
+    D.block(ny + nu, 0, ny, ny) = MatrixXd::Identity(ny, ny);        // meas r
+    D.block(2 * ny + nu, ny, ny, ny) = MatrixXd::Identity(ny, ny);   // meas y
+    D.block(2 * ny + nu, 2 * ny, ny, nu) = G.D;
+    return lft(StateSpace(G.A, B, Cm, D, G.Ts), C);
+}
+
+StateSpace dob_output_sensitivity(const StateSpace& G, const StateSpace& K_x, const StateSpace* K_dob,
+                                  Fig3Reading reading) {
+    const StateSpace cl = dob_closed_loop(G, dob_controller(G, K_x, K_dob, reading));
+    const Index ny = G.ny();
+    // rows: y (first ny outputs); columns: d (inputs ny..2ny)
+    return StateSpace(cl.A, cl.B.middleCols(ny, ny), cl.C.topRows(ny), cl.D.block(0, ny, ny, ny), cl.Ts);
+}
+
+}  // namespace dobshape
