@@ -118,6 +118,24 @@ TEST_CASE("ordered_schur: M U = U T, U unitary, T triangular, selected first", "
         for (Index i = 0; i < n; ++i) expected += ev(i).real() < 0.0 ? 1 : 0;
         CHECK(s.selected == expected);
         for (Index i = 0; i < n; ++i) CHECK((s.T(i, i).real() < 0.0) == (i < s.selected));
+        // Real-arithmetic path (RealSchur + rsf2csf + reordering): same guarantees.
+        const auto sr = ordered_schur_real(Mr, [](cd l) { return l.real() < 0.0; });
+        CHECK((M * sr.U - sr.U * sr.T).norm() <= 64.0 * dn * kEps * M.norm());
+        CHECK((sr.U.adjoint() * sr.U - MatrixXcd::Identity(n, n)).norm() <= 64.0 * dn * kEps);
+        CHECK(sr.T.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm() == 0.0);
+        CHECK(sr.selected == expected);
+        for (Index i = 0; i < n; ++i) CHECK((sr.T(i, i).real() < 0.0) == (i < sr.selected));
+    }
+    {
+        // Larger real matrix with many conjugate pairs (rsf2csf on many 2x2 blocks).
+        std::mt19937 rng2(99);
+        const MatrixXd Mr = randn(120, 120, rng2);
+        // Predicate |λ| < 5 (eigenvalues fill a disc of radius ~11); not imag > 0, which
+        // real eigenvalues could flip by acquiring O(eps) imaginary parts during the swaps.
+        const auto sr = ordered_schur_real(Mr, [](cd l) { return std::abs(l) < 5.0; });
+        CHECK((Mr.cast<cd>() * sr.U - sr.U * sr.T).norm() <= 64.0 * 120.0 * kEps * Mr.norm());
+        CHECK((sr.U.adjoint() * sr.U - MatrixXcd::Identity(120, 120)).norm() <= 64.0 * 120.0 * kEps);
+        for (Index i = 0; i < 120; ++i) CHECK((std::abs(sr.T(i, i)) < 5.0) == (i < sr.selected));
     }
     // Reordering of a matrix that is already triangular, with the selected ones last.
     MatrixXcd T0 = MatrixXcd::Zero(3, 3);

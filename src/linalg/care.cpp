@@ -109,7 +109,7 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
     // --- ordered Schur form, dichotomy check ----------------------------------------
     OrderedSchur s;
     try {
-        s = ordered_schur(H.cast<cd>(), [](cd l) { return l.real() < 0.0; });
+        s = ordered_schur_real(H, [](cd l) { return l.real() < 0.0; });
     } catch (const NumericalFailure& e) {
         res.failure = std::string("Hamiltonian Schur form failed: ") + e.what();
         return res;
@@ -169,25 +169,32 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
     Residual r = residual(A, G, Q, X);
 
     // --- Newton–Kleinman refinement (in the balanced coordinates) -----------------------
-    for (int k = 0; k < opts.newton_steps; ++k) {
-        if (r.rel == 0.0) break;
-        const MatrixXd Rb = D.asDiagonal() * r.R * D.asDiagonal();  // residual of (Ab, Gb, Qb) at Xb
-        const MatrixXd Ak = Ab - Gb * Xb;
-        MatrixXd Delta;
+    // The Schur form of the closed loop Ak = Ab − Gb Xb is computed once, for the Schur-method
+    // X, and reused by the later steps (a "frozen Jacobian" Newton step): Ak changes by
+    // O(‖Gb‖ ‖Δ‖), which is at rounding level after the first step, so the convergence is the
+    // same while the O(n³) Schur form is not recomputed. Every step is still accepted only if
+    // the true residual decreases.
+    if (opts.newton_steps > 0 && r.rel > 0.0) {
         try {
-            Delta = lyap(Ak.transpose(), Rb);  // Akᵀ Δ + Δ Ak + Rb = 0
+            const MatrixXd Ak = Ab - Gb * Xb;
+            const LyapunovSolver lyap_k(Ak.transpose());  // Akᵀ Δ + Δ Ak + Rb = 0
+            for (int k = 0; k < opts.newton_steps; ++k) {
+                if (r.rel == 0.0) break;
+                const MatrixXd Rb = D.asDiagonal() * r.R * D.asDiagonal();  // residual of (Ab, Gb, Qb) at Xb
+                MatrixXd Xb_new = Xb + lyap_k.solve(Rb);
+                Xb_new = 0.5 * (Xb_new + Xb_new.transpose()).eval();
+                MatrixXd X_new = unscale(Xb_new);
+                Residual r_new = residual(A, G, Q, X_new);
+                if (!(r_new.rel < r.rel)) break;
+                Xb = std::move(Xb_new);
+                X = std::move(X_new);
+                r = std::move(r_new);
+                ++res.newton_iterations;
+            }
         } catch (const NumericalFailure&) {
-            break;
+            // closed loop of the Schur-method X has λi + λj ≈ 0: keep the unrefined X; the
+            // stability check below reports the problem.
         }
-        MatrixXd Xb_new = Xb + Delta;
-        Xb_new = 0.5 * (Xb_new + Xb_new.transpose()).eval();
-        const MatrixXd X_new = unscale(Xb_new);
-        Residual r_new = residual(A, G, Q, X_new);
-        if (!(r_new.rel < r.rel)) break;
-        Xb = std::move(Xb_new);
-        X = X_new;
-        r = std::move(r_new);
-        ++res.newton_iterations;
     }
     res.X = X;
     res.rel_residual = r.rel;

@@ -52,9 +52,11 @@ struct CareResult {
 /// (see ordered_schur()), X = U21 U11⁻¹ by an LU solve, undo the scaling, symmetrize, and
 /// polish with up to `newton_steps` Newton–Kleinman steps (Kleinman 1968; Benner & Byers
 /// 1998) in correction form: (A − GX)ᵀ Δ + Δ (A − GX) + R(X) = 0, X ← X + Δ, which is
-/// algebraically the Kleinman update (A − GX)ᵀ X₊ + X₊ (A − GX) + Q + XGX = 0; a step is
-/// kept only if it lowers the relative residual. Finally A − G X is checked to be stable.
-/// Cost: O((2n)³) for the Schur form (≈ 200 n³ flops complex), O(n³) per Newton step.
+/// algebraically the Kleinman update (A − GX)ᵀ X₊ + X₊ (A − GX) + Q + XGX = 0; the Schur
+/// form of A − GX is computed once and reused by later steps; a step is kept only if it
+/// lowers the relative residual. Finally A − G X is checked to be stable.
+/// Cost: O((2n)³) for the real Schur form of H (≈ 200 n³ flops, the dominant part), O(n³)
+/// for reordering, and one n×n Schur form plus O(n³) per Newton step. n = 200: ≈ 0.3 s.
 ///
 /// Failure (ok = false) reasons: Hamiltonian eigenvalues on the imaginary axis
 /// (|Re λ| ≤ 100·√eps·(1 + |λ|)); wrong number of stable eigenvalues; U11 singular

@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "linalg/schur.hpp"
+
 namespace dobshape {
 
 using Eigen::Index;
@@ -36,11 +38,12 @@ bool is_symmetric(const MatrixXd& Q) {
     return (Q - Q.transpose()).cwiseAbs().maxCoeff() <= 100.0 * kEps * scale;
 }
 
-Eigen::ComplexSchur<MatrixXcd> schur_of(const char* fn, const MatrixXd& A) {
-    Eigen::ComplexSchur<MatrixXcd> cs(A.cast<cd>(), true);
-    if (cs.info() != Eigen::Success)
-        throw NumericalFailure(std::string(fn) + ": complex Schur iteration did not converge");
-    return cs;
+OrderedSchur schur_of(const char* fn, const MatrixXd& A) {
+    try {
+        return ordered_schur_real(A, [](cd) { return false; });  // no reordering needed
+    } catch (const NumericalFailure& e) {
+        throw NumericalFailure(std::string(fn) + ": " + e.what());
+    }
 }
 
 MatrixXd finish(const MatrixXcd& U, const MatrixXcd& Y, bool symmetric) {
@@ -51,14 +54,17 @@ MatrixXd finish(const MatrixXcd& U, const MatrixXcd& Y, bool symmetric) {
 
 }  // namespace
 
-MatrixXd lyap(const MatrixXd& A, const MatrixXd& Q) {
-    check_square_pair("lyap", A, Q);
+LyapunovSolver::LyapunovSolver(const MatrixXd& A) {
+    if (A.rows() != A.cols())
+        throw InvalidArgument("lyap: A must be square, got " + std::to_string(A.rows()) + "x" +
+                              std::to_string(A.cols()));
+    if (!A.allFinite()) throw InvalidArgument("lyap: A contains NaN or Inf");
     const Index n = A.rows();
-    if (n == 0) return MatrixXd(0, 0);
-    const auto cs = schur_of("lyap", A);
-    const MatrixXcd& T = cs.matrixT();
-    const MatrixXcd& U = cs.matrixU();
-    const VectorXcd lam = T.diagonal();
+    if (n == 0) return;
+    auto cs = schur_of("lyap", A);
+    U_ = std::move(cs.U);
+    T_ = std::move(cs.T);
+    const VectorXcd lam = T_.diagonal();
 
     // Separation check: eigenvalues of the Sylvester operator are λi + λ̄j (equivalently
     // λi + λj for real A, whose spectrum is closed under conjugation).
@@ -70,7 +76,17 @@ MatrixXd lyap(const MatrixXd& A, const MatrixXd& Q) {
         throw NumericalFailure("lyap: A has eigenvalues with lambda_i + lambda_j ~ 0 (min |lambda_i + lambda_j| = " +
                                std::to_string(sep) + " <= " + std::to_string(tol) +
                                "); the Lyapunov operator is singular");
+}
 
+MatrixXd LyapunovSolver::solve(const MatrixXd& Q) const {
+    const Index n = T_.rows();
+    if (Q.rows() != n || Q.cols() != n)
+        throw InvalidArgument("lyap: Q must be " + std::to_string(n) + "x" + std::to_string(n) + " (as A), got " +
+                              std::to_string(Q.rows()) + "x" + std::to_string(Q.cols()));
+    if (!Q.allFinite()) throw InvalidArgument("lyap: Q contains NaN or Inf");
+    if (n == 0) return MatrixXd(0, 0);
+    const MatrixXcd& T = T_;
+    const MatrixXcd& U = U_;
     // T Y + Y Tᴴ = -F, F = Uᴴ Q U. Column j: (T + conj(t_jj) I) y_j = -f_j - sum_{k>j} conj(T(j,k)) y_k.
     MatrixXcd Y = -(U.adjoint() * Q.cast<cd>() * U);
     VectorXcd rhs(n);
@@ -88,13 +104,18 @@ MatrixXd lyap(const MatrixXd& A, const MatrixXd& Q) {
     return finish(U, Y, is_symmetric(Q));
 }
 
+MatrixXd lyap(const MatrixXd& A, const MatrixXd& Q) {
+    check_square_pair("lyap", A, Q);
+    return LyapunovSolver(A).solve(Q);
+}
+
 MatrixXd dlyap(const MatrixXd& A, const MatrixXd& Q) {
     check_square_pair("dlyap", A, Q);
     const Index n = A.rows();
     if (n == 0) return MatrixXd(0, 0);
     const auto cs = schur_of("dlyap", A);
-    const MatrixXcd& T = cs.matrixT();
-    const MatrixXcd& U = cs.matrixU();
+    const MatrixXcd& T = cs.T;
+    const MatrixXcd& U = cs.U;
     const VectorXcd lam = T.diagonal();
 
     const double nA = A.norm();

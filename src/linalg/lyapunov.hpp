@@ -18,11 +18,12 @@ namespace dobshape {
 /// Usage: `MatrixXd P = lyap(A, B * B.transpose());` (controllability Gramian),
 /// `lyap(A.transpose(), C.transpose() * C)` (observability Gramian).
 ///
-/// Algorithm: Bartels & Stewart (1972) with a complex Schur form A = U T Uᴴ: the
+/// Algorithm: Bartels & Stewart (1972) with a complex Schur form A = U T Uᴴ (computed as
+/// a real Schur form + rsf2csf, see ordered_schur_real()): the
 /// transformed equation T Y + Y Tᴴ = −Uᴴ Q U is solved column by column from the last
 /// one with shifted triangular back substitutions, then X = Re(U Y Uᴴ). Backward error
 /// O(n·eps·‖A‖·‖X‖); forward error additionally grows with 1/sep. Cost ≈ 25 n³ flops
-/// (Schur form) + O(n³) for the triangular solves.
+/// (real Schur form) + O(n³) complex flops for the transformations and triangular solves.
 ///
 /// \param A square real matrix (n×n), finite.
 /// \param Q real n×n right-hand side, finite (need not be symmetric).
@@ -33,6 +34,24 @@ namespace dobshape {
 ///         are as large as the separation, so no digit of X would be reliable), or if the
 ///         Schur iteration fails.
 Eigen::MatrixXd lyap(const Eigen::MatrixXd& A, const Eigen::MatrixXd& Q);
+
+/// \brief lyap() with the Schur factorization of A kept for several right-hand sides.
+///
+/// `LyapunovSolver L(A); X1 = L.solve(Q1); X2 = L.solve(Q2);` gives the same results as
+/// lyap(A, Q1), lyap(A, Q2) but computes the Schur form of A (the O(n³) bulk, ≈ 2/3 of the
+/// cost of one lyap()) only once. Same checks and exceptions as lyap(): the constructor
+/// validates A and the separation, solve() validates Q.
+class LyapunovSolver {
+public:
+    /// \throws InvalidArgument / NumericalFailure as lyap().
+    explicit LyapunovSolver(const Eigen::MatrixXd& A);
+    /// Solve A X + X Aᵀ + Q = 0. \param Q n×n finite. \returns X (symmetric if Q is).
+    Eigen::MatrixXd solve(const Eigen::MatrixXd& Q) const;
+    Eigen::Index size() const { return T_.rows(); }
+
+private:
+    Eigen::MatrixXcd U_, T_;  // A = U T Uᴴ
+};
 
 /// \brief Solve the discrete Lyapunov (Stein) equation  A X Aᵀ − X + Q = 0.
 ///

@@ -1,5 +1,6 @@
 #include "linalg/schur.hpp"
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -58,6 +59,64 @@ OrderedSchur ordered_schur(const MatrixXcd& M, const std::function<bool(cd)>& se
     out.T = cs.matrixT();
     out.T.triangularView<Eigen::StrictlyLower>().setZero();
     out.selected = reorder_schur(out.U, out.T, select);
+    return out;
+}
+
+OrderedSchur ordered_schur_real(const Eigen::MatrixXd& M, const std::function<bool(cd)>& select) {
+    if (M.rows() != M.cols())
+        throw InvalidArgument("ordered_schur_real: M must be square, got " + std::to_string(M.rows()) + "x" +
+                              std::to_string(M.cols()));
+    if (!M.allFinite()) throw InvalidArgument("ordered_schur_real: M contains NaN or Inf");
+    OrderedSchur out;
+    const Index n = M.rows();
+    if (n == 0) {
+        out.U = MatrixXcd(0, 0);
+        out.T = MatrixXcd(0, 0);
+        return out;
+    }
+    Eigen::RealSchur<Eigen::MatrixXd> rs(M, true);
+    if (rs.info() != Eigen::Success)
+        throw NumericalFailure("ordered_schur_real: real QR iteration did not converge");
+    MatrixXcd& T = out.T;
+    MatrixXcd& U = out.U;
+    T = rs.matrixT().cast<cd>();
+    U = rs.matrixU().cast<cd>();
+    for (Index j = 0; j < n; ++j)
+        for (Index i = j + 2; i < n; ++i) T(i, j) = cd(0.0, 0.0);  // quasi-triangular: below subdiagonal is 0
+    // Triangularize each 2x2 diagonal block [a b; c d] (c != 0) with the unitary
+    // G = [conj(cs) sn; -sn cs], cs = mu/r, sn = c/r, mu = lambda_1 - d, r = |(mu, c)|
+    // (rsf2csf). Bottom-up, so that already triangularized parts are not touched again.
+    for (Index m = n - 1; m >= 1; --m) {
+        if (T(m, m - 1) == cd(0.0, 0.0)) continue;
+        const Index k = m - 1;
+        const cd a = T(k, k), b = T(k, m), c = T(m, k), d = T(m, m);
+        const cd half_tr = 0.5 * (a + d);
+        const cd disc = std::sqrt(0.25 * (a - d) * (a - d) + b * c);
+        const cd lam1 = half_tr + disc;
+        const cd mu = lam1 - d;
+        const double r = std::hypot(std::abs(mu), std::abs(c));
+        if (!(r > 0.0)) continue;
+        const cd cs = mu / r;
+        const cd sn = c / r;  // real up to the (real) input
+        // Rows k, m (columns k..n-1):  [x; y] <- G [x; y]
+        for (Index j = k; j < n; ++j) {
+            const cd x = T(k, j), y = T(m, j);
+            T(k, j) = std::conj(cs) * x + sn * y;
+            T(m, j) = -std::conj(sn) * x + cs * y;
+        }
+        // Columns k, m (rows 0..m) of T and all rows of U:  [x y] <- [x y] Gᴴ
+        auto right = [&](MatrixXcd& Z, Index rows) {
+            for (Index i = 0; i < rows; ++i) {
+                const cd x = Z(i, k), y = Z(i, m);
+                Z(i, k) = x * cs + y * std::conj(sn);
+                Z(i, m) = -x * sn + y * std::conj(cs);
+            }
+        };
+        right(T, m + 1);
+        right(U, n);
+        T(m, k) = cd(0.0, 0.0);
+    }
+    out.selected = reorder_schur(U, T, select);
     return out;
 }
 

@@ -47,6 +47,19 @@ struct OrderedSchur {
 /// \throws NumericalFailure if the QR iteration does not converge.
 OrderedSchur ordered_schur(const Eigen::MatrixXcd& M, const std::function<bool(std::complex<double>)>& select);
 
+/// \brief Ordered complex Schur decomposition of a real matrix (faster path).
+///
+/// Same result and guarantees as ordered_schur(), but the Schur form is computed in real
+/// arithmetic (Eigen::RealSchur, about 4–5× faster than Eigen::ComplexSchur for N ≳ 100) and
+/// its 2×2 blocks (complex-conjugate pairs) are then triangularized with one complex Givens
+/// rotation each (MATLAB's rsf2csf construction), before the complex reordering.
+/// \param M real square finite matrix.
+/// \param select eigenvalue predicate.
+/// \returns U, T (complex, T upper triangular) and the number of selected eigenvalues.
+/// \throws InvalidArgument if M is not square or not finite.
+/// \throws NumericalFailure if the QR iteration does not converge.
+OrderedSchur ordered_schur_real(const Eigen::MatrixXd& M, const std::function<bool(std::complex<double>)>& select);
+
 /// \brief Reorder an existing complex Schur form in place (see ordered_schur()).
 ///
 /// On entry U unitary and T upper triangular with M = U T Uᴴ; on exit the same holds with
