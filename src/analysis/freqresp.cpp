@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace dobshape {
 
@@ -95,9 +97,9 @@ std::vector<double> logspace(double lo_exp, double hi_exp, std::size_t n) {
 // ---------------------------------------------------------------------------------------
 
 struct FrequencyResponse::Workspace {
-    using RowMatrix = Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-    RowMatrix M;  ///< pI - H, overwritten by its triangular factor
-    RowMatrix X;  ///< right-hand side B~, overwritten by the solution
+    std::vector<cd> M;  ///< pI - H, row-major, overwritten by its triangular factor
+    std::vector<cd> X;  ///< right-hand side B~ (n x m, row-major), overwritten by the solution
+    std::vector<cd> inv;  ///< reciprocals of the pivots
 };
 
 FrequencyResponse::FrequencyResponse(const StateSpace& sys) : D_(sys.D), Ts_(sys.Ts) {
@@ -117,13 +119,16 @@ FrequencyResponse::FrequencyResponse(const StateSpace& sys) : D_(sys.D), Ts_(sys
         H_ = A;
         B_ = Bb;
         C_ = Cb;
-        return;
+    } else {
+        Eigen::HessenbergDecomposition<MatrixXd> hd(A);
+        H_ = hd.matrixH();  // exact zeros below the subdiagonal
+        const MatrixXd Q = hd.matrixQ();
+        B_ = Q.transpose() * Bb;
+        C_ = Cb * Q;
     }
-    Eigen::HessenbergDecomposition<MatrixXd> hd(A);
-    H_ = hd.matrixH();  // exact zeros below the subdiagonal
-    const MatrixXd Q = hd.matrixQ();
-    B_ = Q.transpose() * Bb;
-    C_ = Cb * Q;
+    // Row-major copies for the per-point kernel.
+    Hr_ = H_;
+    Br_ = B_;
 }
 
 std::complex<double> FrequencyResponse::point(double w) const {
@@ -131,38 +136,105 @@ std::complex<double> FrequencyResponse::point(double w) const {
     return is_continuous() ? cd(0.0, w) : std::polar(1.0, w * Ts_);
 }
 
+namespace {
+// Complex arithmetic without the C99 Annex G NaN/Inf recovery branches of std::complex's
+// operator* and operator/ (all operands here are finite; a zero pivot is tested explicitly).
+inline cd cmul(cd a, cd b) {
+    return {a.real() * b.real() - a.imag() * b.imag(), a.real() * b.imag() + a.imag() * b.real()};
+}
+/// 1/b for b != 0: conj(b)/|b|^2 (one division) when |b|^2 can neither overflow nor
+/// underflow, else Smith's scaling.
+inline cd crecip(cd b) {
+    const double br = b.real(), bi = b.imag();
+    const double a1 = std::abs(br) + std::abs(bi);
+    if (a1 > 1e-150 && a1 < 1e150) {
+        const double inv = 1.0 / (br * br + bi * bi);
+        return {br * inv, -bi * inv};
+    }
+    if (std::abs(br) >= std::abs(bi)) {
+        const double r = bi / br, den = br + bi * r;
+        return {1.0 / den, -r / den};
+    }
+    const double r = br / bi, den = br * r + bi;
+    return {r / den, -1.0 / den};
+}
+}  // namespace
+
 bool FrequencyResponse::evaluate(cd p, Workspace& ws, MatrixXcd& G) const {
-    const Index n = nx();
+    const Index n = nx(), m = nu(), q = ny();
     if (n == 0) {
         G = D_.cast<cd>();
         return true;
     }
-    auto& M = ws.M;
-    auto& X = ws.X;
-    M = (-H_).cast<cd>();
-    M.diagonal().array() += p;
-    X = B_.cast<cd>();
+    const auto nn = static_cast<std::size_t>(n), mm = static_cast<std::size_t>(m);
+    ws.M.resize(nn * nn);
+    ws.X.resize(nn * mm);
+    ws.inv.resize(nn);
+    cd* M = ws.M.data();
+    cd* X = ws.X.data();
+    cd* inv = ws.inv.data();
+    const double* h = Hr_.data();
+    // Only the Hessenberg part (j >= i - 1) is ever read.
+    for (std::size_t i = 0; i < nn; ++i) {
+        for (std::size_t j = i == 0 ? 0 : i - 1; j < nn; ++j) M[i * nn + j] = cd(-h[i * nn + j], 0.0);
+        M[i * nn + i] += p;
+    }
+    const double* b = Br_.data();
+    for (std::size_t i = 0; i < nn * mm; ++i) X[i] = cd(b[i], 0.0);
+
     // Eliminate the subdiagonal with partial pivoting between rows k and k+1 (the only
-    // candidates in column k). Rows k and k+1 are nonzero only from column k on.
-    for (Index k = 0; k + 1 < n; ++k) {
-        if (M(k + 1, k) == cd(0.0)) continue;
-        if (abs1(M(k + 1, k)) > abs1(M(k, k))) {
-            M.row(k).tail(n - k).swap(M.row(k + 1).tail(n - k));
-            X.row(k).swap(X.row(k + 1));
+    // candidates in column k). Rows k and k+1 are nonzero only from column k on. After the
+    // pivoting in step k, M(k,k) is final: its reciprocal is kept for the back substitution.
+    for (std::size_t k = 0; k + 1 < nn; ++k) {
+        cd* rk = M + k * nn;
+        cd* rk1 = rk + nn;
+        if (rk1[k] == cd(0.0)) {
+            inv[k] = rk[k] == cd(0.0) ? cd(0.0) : crecip(rk[k]);
+            continue;
         }
-        const cd l = M(k + 1, k) / M(k, k);  // |l| <= 1 (in the 1-norm sense of abs1)
-        M(k + 1, k) = 0.0;
-        M.row(k + 1).tail(n - k - 1) -= l * M.row(k).tail(n - k - 1);
-        X.row(k + 1) -= l * X.row(k);
+        if (abs1(rk1[k]) > abs1(rk[k])) {
+            for (std::size_t j = k; j < nn; ++j) std::swap(rk[j], rk1[j]);
+            for (std::size_t j = 0; j < mm; ++j) std::swap(X[k * mm + j], X[(k + 1) * mm + j]);
+        }
+        inv[k] = crecip(rk[k]);                // rk[k] != 0: abs1(rk[k]) >= abs1(rk1[k]) > 0
+        const cd l = cmul(rk1[k], inv[k]);     // abs1(l) <= 2
+        rk1[k] = 0.0;
+        for (std::size_t j = k + 1; j < nn; ++j) rk1[j] -= cmul(l, rk[j]);
+        for (std::size_t j = 0; j < mm; ++j) X[(k + 1) * mm + j] -= cmul(l, X[k * mm + j]);
     }
-    // Back substitution with the upper triangular factor.
-    for (Index k = n - 1; k >= 0; --k) {
-        if (M(k, k) == cd(0.0)) return false;  // exactly singular: pole on the contour
-        if (k + 1 < n) X.row(k) -= M.row(k).tail(n - k - 1) * X.bottomRows(n - k - 1);
-        X.row(k) *= cd(1.0) / M(k, k);
+    {
+        const cd last = M[nn * nn - 1];
+        inv[nn - 1] = last == cd(0.0) ? cd(0.0) : crecip(last);
     }
-    G.noalias() = C_ * X;
-    G += D_;
+    // Back substitution with the upper triangular factor (dot-product form, accumulating in
+    // registers).
+    for (std::size_t k = nn; k-- > 0;) {
+        const cd* rk = M + k * nn;
+        if (rk[k] == cd(0.0)) return false;  // exactly singular: pole on the contour
+        for (std::size_t j = 0; j < mm; ++j) {
+            double ar = X[k * mm + j].real(), ai = X[k * mm + j].imag();
+            for (std::size_t i = k + 1; i < nn; ++i) {
+                const cd u = rk[i], x = X[i * mm + j];
+                ar -= u.real() * x.real() - u.imag() * x.imag();
+                ai -= u.real() * x.imag() + u.imag() * x.real();
+            }
+            X[k * mm + j] = cmul(cd(ar, ai), inv[k]);
+        }
+    }
+    // G = C~ X + D.
+    G.resize(q, m);
+    for (Index i = 0; i < q; ++i) {
+        for (Index j = 0; j < m; ++j) {
+            double re = D_(i, j), im = 0.0;
+            for (std::size_t k = 0; k < nn; ++k) {
+                const double c = C_(i, static_cast<Index>(k));
+                const cd x = X[k * mm + static_cast<std::size_t>(j)];
+                re += c * x.real();
+                im += c * x.imag();
+            }
+            G(i, j) = cd(re, im);
+        }
+    }
     return true;
 }
 

@@ -95,6 +95,7 @@ private:
     std::complex<double> point(double w) const;
 
     MatrixXd H_, B_, C_, D_;
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> Hr_, Br_;  ///< row-major H_, B_
     double Ts_ = 0.0;
 };
 
