@@ -6,6 +6,7 @@
 
 namespace dobshape {
 
+//! [q_filter]
 StateSpace q_filter(const StateSpace& G, const StateSpace& K_dob) {
     if (G.nu() != G.ny()) throw InvalidArgument("q_filter: the plant must be square (Eq. 9 needs G^-1)");
     if (K_dob.nu() != G.ny() || K_dob.ny() != G.nu())
@@ -16,6 +17,7 @@ StateSpace q_filter(const StateSpace& G, const StateSpace& K_dob) {
     const StateSpace Sin = feedback(StateSpace::gain(MatrixXd::Identity(m, m), G.Ts), KG, FeedbackSign::Positive);
     return negate(series(Sin, KG));
 }
+//! [q_filter]
 
 MatrixXcd k_dob_from_q(const MatrixXcd& Q, const MatrixXcd& G) {
     const Index m = Q.rows();

@@ -31,6 +31,7 @@ void check_weight(const StateSpace& W, const char* name) {
 
 }  // namespace
 
+//! [mcfarlane_glover]
 StateSpace mcfarlane_glover(const StateSpace& Gs, const NcfMargin& m, double gamma) {
     if (!std::isfinite(gamma)) throw InvalidArgument("mcfarlane_glover: gamma is not finite");
     if (gamma < m.gamma_min)
@@ -54,7 +55,9 @@ StateSpace mcfarlane_glover(const StateSpace& Gs, const NcfMargin& m, double gam
     // Eq. (14); positive feedback u = K∞ y.
     return StateSpace(A + B * F + H * (C + D * F), H, B.transpose() * m.X, -D.transpose());
 }
+//! [mcfarlane_glover]
 
+//! [ncfsyn]
 LoopShapingDesign ncfsyn(const StateSpace& G, const StateSpace& W1, const StateSpace& W2, const LoopShapingOptions& opts) {
     if (!std::isfinite(opts.gamma_factor) || opts.gamma_factor < 1.0)
         throw InvalidArgument("ncfsyn: gamma_factor must be >= 1 (gamma = factor * gamma_min), got " +
@@ -76,6 +79,7 @@ LoopShapingDesign ncfsyn(const StateSpace& G, const StateSpace& W1, const StateS
     d.K = balance(series(series(W2, d.K_inf), W1));       // step ⑤: K = W1 K∞ W2
     return d;
 }
+//! [ncfsyn]
 
 StateSpace robust_stability_tf(const StateSpace& G, const StateSpace& K, const LeftCoprimeFactors& f) {
     const Index ny = G.ny(), nu = G.nu(), n = G.nx();

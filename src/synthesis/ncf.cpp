@@ -15,6 +15,7 @@ MatrixXd sym_inv_sqrt(const MatrixXd& R) {
 
 }  // namespace
 
+//! [ncf_margin]
 NcfMargin ncf_margin(const StateSpace& sys) {
     if (!sys.is_continuous()) throw InvalidArgument("ncf_margin: the plant must be continuous-time");
     if (sys.nx() == 0) throw InvalidArgument("ncf_margin: the plant has no states (a static gain)");
@@ -43,6 +44,7 @@ NcfMargin ncf_margin(const StateSpace& sys) {
     m.eps_max = 1.0 / m.gamma_min;
     return m;
 }
+//! [ncf_margin]
 
 LeftCoprimeFactors normalized_lcf(const StateSpace& sys, const NcfMargin& m) {
     const Index ny = sys.ny();
