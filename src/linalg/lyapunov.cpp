@@ -88,7 +88,7 @@ MatrixXd LyapunovSolver::solve(const MatrixXd& Q) const {
     const MatrixXcd& T = T_;
     const MatrixXcd& U = U_;
     // T Y + Y Tᴴ = -F, F = Uᴴ Q U. Column j: (T + conj(t_jj) I) y_j = -f_j - sum_{k>j} conj(T(j,k)) y_k.
-    MatrixXcd Y = -(U.adjoint() * Q.cast<cd>() * U);
+    MatrixXcd Y = -(U.adjoint() * (Q * U));  // real x complex product: half the flops
     VectorXcd rhs(n);
     for (Index j = n - 1; j >= 0; --j) {
         rhs = Y.col(j);
@@ -129,7 +129,7 @@ MatrixXd dlyap(const MatrixXd& A, const MatrixXd& Q) {
                                "); the Stein operator is singular");
 
     // T Y Tᴴ - Y = -F. Column j: (conj(t_jj) T - I) y_j = -f_j - T w, w = sum_{k>j} conj(T(j,k)) y_k.
-    MatrixXcd Y = -(U.adjoint() * Q.cast<cd>() * U);
+    MatrixXcd Y = -(U.adjoint() * (Q * U));  // real x complex product: half the flops
     VectorXcd rhs(n), w(n);
     for (Index j = n - 1; j >= 0; --j) {
         rhs = Y.col(j);
