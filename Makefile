@@ -81,3 +81,32 @@ bench: build
 
 clean:
 	rm -rf $(BUILD)
+
+# --- docs (issue 6) ---
+# make docs        the Doxygen walkthrough: build/docs/html/index.html (warnings are errors).
+#                  Pages: docs/pages/*.md, expanded by docs/build_pages.py (ledger tables from
+#                  build/ledger.json, figures from build/figures); MathJax from libjs-mathjax,
+#                  linked into the html folder so the pages work offline.
+# make docs-check  renders the pages in headless Chromium (Debian package chromium; not part of
+#                  make test), screenshots them into build/docs/screenshots, and fails if a figure
+#                  is missing or an equation is not typeset.
+DOCS     := $(BUILD)/docs
+MATHJAX  ?= /usr/share/javascript/mathjax
+CHROMIUM ?= chromium
+.PHONY: docs docs-check
+
+docs: figures
+	$(BIN)/ledger --claims $(CLAIMS) --out $(BUILD) --no-fail > /dev/null
+	rm -rf $(DOCS)/pages $(DOCS)/html
+	python3 docs/build_pages.py --pages docs/pages --ledger $(BUILD)/ledger.json --figures $(FIGDIR) --out $(DOCS)/pages
+	( cat docs/Doxyfile; \
+	  echo "OUTPUT_DIRECTORY = $(DOCS)"; \
+	  echo "INPUT = $(DOCS)/pages src paper_repro/lib"; \
+	  echo "USE_MDFILE_AS_MAINPAGE = $(DOCS)/pages/index.md"; \
+	  echo "IMAGE_PATH = $(FIGDIR)" ) | doxygen -
+	@test -f $(MATHJAX)/MathJax.js || { echo "docs: $(MATHJAX)/MathJax.js missing (apt-get install libjs-mathjax)"; exit 1; }
+	ln -sfn $(MATHJAX) $(DOCS)/html/mathjax
+	@echo "docs: wrote $(DOCS)/html/index.html"
+
+docs-check: docs
+	python3 docs/check_docs.py --html $(DOCS)/html --pages $(DOCS)/pages --shots $(DOCS)/screenshots --chromium $(CHROMIUM)
