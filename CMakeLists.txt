@@ -27,6 +27,12 @@ if(DOBSHAPE_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# Use ccache when the machine has it (optional; not a dependency).
+find_program(DOBSHAPE_CCACHE ccache)
+if(DOBSHAPE_CCACHE)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${DOBSHAPE_CCACHE})
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Catch2 2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -82,3 +88,19 @@ file(GLOB DOBSHAPE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c
 add_executable(dobshape_bench ${DOBSHAPE_BENCH_SOURCES})
 target_link_libraries(dobshape_bench PRIVATE dobshape_paper)
 target_compile_options(dobshape_bench PRIVATE ${DOBSHAPE_WARNINGS})
+
+# --- command line tool (issue 7) ---------------------------------------------------
+find_package(CLI11 CONFIG REQUIRED)
+add_executable(dobshape_cli ${CMAKE_SOURCE_DIR}/cli/dobshape_main.cpp)
+set_target_properties(dobshape_cli PROPERTIES OUTPUT_NAME dobshape)
+target_link_libraries(dobshape_cli PRIVATE dobshape CLI11::CLI11)
+target_compile_options(dobshape_cli PRIVATE ${DOBSHAPE_WARNINGS})
+# The CLI test runs the built binary on the bad-spec corpus; the benchmark spawns it.
+target_compile_definitions(dobshape_tests PRIVATE DOBSHAPE_CLI_PATH="$<TARGET_FILE:dobshape_cli>"
+                           DOBSHAPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_compile_definitions(dobshape_bench PRIVATE DOBSHAPE_CLI_PATH="$<TARGET_FILE:dobshape_cli>"
+                           DOBSHAPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(dobshape_tests dobshape_cli)
+add_dependencies(dobshape_bench dobshape_cli)
+install(TARGETS dobshape_cli RUNTIME DESTINATION bin)
+# --- end command line tool (issue 7) -----------------------------------------------
