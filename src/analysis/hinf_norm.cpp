@@ -13,6 +13,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
+/// c of the relative imaginary-axis test (see hinf_continuous).
+constexpr double kAxisC = 1e4;
 
 /// Power-of-two diagonal balancing M <- T^{-1} M T (Parlett–Reinsch, LAPACK dgebal job 'S').
 /// Private copy (the same as in freqresp.cpp); to be replaced by linalg/balance.hpp.
@@ -172,25 +174,34 @@ HinfNormResult hinf_continuous(const StateSpace& sys, const HinfNormOptions& opt
         const double mnorm = M.cwiseAbs().colwise().sum().maxCoeff();
         const VectorXcd lam = Eigen::EigenSolver<MatrixXd>(M, false).eigenvalues();
         ++res.iterations;
-        // Relative imaginary-axis test. A simple eigenvalue j*w of the Hamiltonian is computed
-        // with an absolute error of about eps*||M|| (backward-stable QR on the balanced matrix),
-        // hence the floor 100*n*eps*||M||. Near a tangency (gamma just above or below a local
-        // peak) two eigenvalues j*w1, j*w2 coalesce into a 2x2 Jordan block, whose eigenvalues
-        // move by O(sqrt(perturbation)); relative to |lambda| that is O(sqrt(eps)). c = 10
-        // covers the eigenvector-basis conditioning of the balanced matrix. Erring on the side
-        // of "on the axis" is safe: a spurious crossing only adds a midpoint evaluation, and
-        // if no midpoint raises the lower bound the iteration stops (see below).
+        // Relative imaginary-axis test, |Re lambda| <= c sqrt(eps) |lambda| + 100 n eps ||M||.
+        // A simple eigenvalue j*w of the balanced Hamiltonian is computed by (non-structure-
+        // preserving) QR with an absolute error of about eps*||M||: hence the floor. Near a
+        // tangency (gamma just below or above a local peak) the crossings j*w1, j*w2 are about
+        // to coalesce into a 2x2 Jordan block, and their computed real parts grow like
+        // sqrt(perturbation), i.e. O(sqrt(eps)) relative to |lambda| times a conditioning
+        // factor. That factor is large for stiff models: with the 1.2e7 rad/s pole mixed into
+        // the resonance's coordinates, crossings at 510 rad/s came out with |Re| = 3.4e-4 =
+        // 44 sqrt(eps)|lambda|. c = 1e4 (relative threshold 1.5e-4) leaves a margin of 200 over
+        // that. A generous threshold is safe: every candidate is *verified* below by
+        // evaluating sigma_max, and the iteration stops only when no midpoint reaches gamma,
+        // so spurious candidates (e.g. eigenvalues next to a pole with zeta < 1e-4) only cost
+        // O(n^2) evaluations, whereas a missed crossing would stop the iteration early.
         ws.clear();
         for (Index i = 0; i < lam.size(); ++i) {
             const double re = std::abs(lam(i).real()), im = lam(i).imag();
             if (im <= 0.0) continue;  // +-jw pairs: keep w > 0 (w = 0 cannot be a crossing: gamma > sigma(G(0)))
-            const double tol = 10.0 * std::sqrt(kEps) * std::abs(lam(i)) + 100.0 * static_cast<double>(n) * kEps * mnorm;
+            const double tol =
+                kAxisC * std::sqrt(kEps) * std::abs(lam(i)) + 100.0 * static_cast<double>(n) * kEps * mnorm;
             if (re <= tol) ws.push_back(im);
         }
         if (ws.empty()) {
             converged = true;
             break;
         }
+        // Bruinsma–Steinbuch: the set {w : sigma_max(G(jw)) >= gamma} is a union of intervals
+        // whose end points are crossings, so if any exists, some midpoint of consecutive
+        // candidates lies inside one and has sigma_max >= gamma.
         std::sort(ws.begin(), ws.end());
         double best = -1.0, best_w = 0.0, blo = 0.0, bhi = 0.0;
         auto try_w = [&](double w, double lo, double hi) {
@@ -202,21 +213,23 @@ HinfNormResult hinf_continuous(const StateSpace& sys, const HinfNormOptions& opt
         } else {
             for (std::size_t k = 0; k + 1 < ws.size(); ++k) try_w(0.5 * (ws[k] + ws[k + 1]), ws[k], ws[k + 1]);
         }
-        if (!(best > lb)) {
-            // The midpoints do not raise the bound: the remaining "imaginary" eigenvalues are
-            // rounding artefacts of eigenvalues next to the axis, i.e. gamma is above the norm
-            // to within what the eigenvalue test can resolve.
+        if (best > lb) {
+            lb = best;
+            w_lb = best_w;
+            br_lo = blo;
+            br_hi = bhi;
+        }
+        if (!(best >= gamma)) {
+            // No midpoint reaches gamma: the candidates were eigenvalues next to the axis (or
+            // crossings too close to a tangency to be resolved, i.e. gamma is above the norm to
+            // within what the eigenvalue test can resolve; the polish below takes care of it).
             converged = true;
             break;
         }
-        lb = best;
-        w_lb = best_w;
-        br_lo = blo;
-        br_hi = bhi;
     }
 
     // --- polish the peak with a golden-section search on sigma_max(G(jw)).
-    if (std::isfinite(w_lb) && w_lb > 0.0) {
+    if (opts.polish_peak && std::isfinite(w_lb) && w_lb > 0.0) {
         if (!(br_hi > br_lo) || !(w_lb >= br_lo && w_lb <= br_hi)) br_lo = w_lb * (1.0 - 1e-3), br_hi = w_lb * (1.0 + 1e-3);
         const auto [w, s] = golden_max([&](double x) { return fr.sigma_max(x); }, br_lo, br_hi);
         if (s > lb) lb = s, w_lb = w;

@@ -19,6 +19,10 @@ struct HinfNormOptions {
     /// Maximum number of Hamiltonian eigenvalue problems. Default 100; the iteration converges
     /// quadratically (Boyd–Balakrishnan), typically in 2–6 iterations. Must be >= 1.
     int max_iter = 100;
+    /// Polish the peak with a golden-section search on sigma_max(G(jw)) after the iteration.
+    /// Default true: it makes `norm` accurate to rounding instead of to rel_tol, for about 30
+    /// O(n^2) evaluations. (false is for testing the Hamiltonian iteration alone.)
+    bool polish_peak = true;
 };
 
 /// Result of hinf_norm: the answer and its diagnostics.
@@ -51,9 +55,12 @@ struct HinfNormResult {
 /// \f$ \gamma = (1 + 2\,\mathrm{tol})\gamma_{lb} \f$, finds the imaginary-axis eigenvalues
 /// \f$ j\omega_1 < \dots < j\omega_k \f$ of the (balanced) \f$ M_\gamma \f$, and raises
 /// \f$ \gamma_{lb} \f$ to the largest \f$ \bar\sigma(G(j\,(\omega_i + \omega_{i+1})/2)) \f$
-/// (Bruinsma–Steinbuch 1990); convergence is quadratic. When no imaginary-axis eigenvalue remains
-/// (or the midpoints no longer raise the bound, which means the remaining ones were rounding
-/// artefacts), the norm is within tol. A final golden-section search on
+/// (Bruinsma–Steinbuch 1990); convergence is quadratic. The set where
+/// \f$ \bar\sigma \ge \gamma \f$ is a union of intervals whose end points are crossings, so if
+/// \f$ \|G\|_\infty \ge \gamma \f$ some midpoint reaches \f$ \gamma \f$. The imaginary-axis test
+/// is therefore deliberately generous (every candidate is verified by an evaluation), and the
+/// iteration stops when no candidate is left or no midpoint reaches \f$ \gamma \f$: then the
+/// norm is within tol. A final golden-section search on
 /// \f$ \bar\sigma(G(j\omega)) \f$ around the best frequency polishes the peak.
 ///
 /// Discrete models (\f$ T_s > 0 \f$) are mapped to continuous time with the bilinear map
