@@ -172,6 +172,16 @@ TEST_CASE("lyap solves A X + X A^T + Q = 0", "[linalg][lyap]") {
         const double sc2 = 2.0 * A.norm() * Y.norm() + F.norm();
         CHECK((A * Y + Y * A.transpose() + F).norm() <= 100.0 * static_cast<double>(n) * kEps * sc2);
     }
+    {
+        // LyapunovSolver reuses one Schur form for several right-hand sides: same answers.
+        const MatrixXd A = random_stable(12, rng);
+        const MatrixXd Q1 = randn(12, 12, rng), Q2 = MatrixXd::Identity(12, 12);
+        const LyapunovSolver L(A);
+        CHECK(L.size() == 12);
+        CHECK(L.solve(Q1) == lyap(A, Q1));  // identical arithmetic, bit for bit
+        CHECK(L.solve(Q2) == lyap(A, Q2));
+        CHECK_THROWS_AS(L.solve(MatrixXd::Identity(3, 3)), InvalidArgument);
+    }
     // Scalar: a x + x a + q = 0 -> x = -q / (2a).
     CHECK_THAT(lyap(MatrixXd::Constant(1, 1, -2.0), MatrixXd::Constant(1, 1, 3.0)),
                IsNear(MatrixXd::Constant(1, 1, 0.75), 4 * kEps));  // a couple of roundings
@@ -363,13 +373,14 @@ TEST_CASE("care: badly scaled plant (poles 1e-1 .. 1.2e7 rad/s, zeta = 0.0035 re
     REQUIRE(r1.ok);
     const MatrixXd Xexp = T * r0.X * T;
     // Compare entrywise on the natural scale of a PSD matrix, sqrt(X_ii X_jj): the scaled
-    // problem must be solved as accurately as the unscaled one. 1e-9 allows cond(CARE) * eps
-    // for a resonance with zeta = 0.0035 (closed-loop sensitivity ~1/zeta).
+    // problem must be solved as accurately as the unscaled one. Observed ~2e-16 with balancing
+    // and Newton refinement, ~3e-9 without balancing; 1e-12 leaves four orders of margin for
+    // cond(CARE)*eps (resonance with zeta = 0.0035) while still detecting lost balancing.
     for (Index i = 0; i < 5; ++i)
         for (Index j = 0; j < 5; ++j) {
             const double sc = std::sqrt(std::abs(Xexp(i, i) * Xexp(j, j)));
             INFO("i=" << i << " j=" << j);
-            CHECK(std::abs(r1.X(i, j) - Xexp(i, j)) <= 1e-9 * sc);
+            CHECK(std::abs(r1.X(i, j) - Xexp(i, j)) <= 1e-12 * sc);
         }
     CHECK(r1.rel_residual <= 100.0 * kEps);  // as above
 }
