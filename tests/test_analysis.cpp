@@ -328,6 +328,14 @@ TEST_CASE("hinf_norm: MIMO model against a refined dense grid", "[analysis][hinf
         CHECK(std::abs(r.norm - g.refined) <= (2.0 * opts.rel_tol + 1e-12) * g.refined);
         CHECK(r.upper >= g.refined * (1.0 - 1e-12));
         CHECK_THAT(dense_sigma_max(sys, r.peak_frequency), Catch::Matchers::WithinRel(r.norm, 1e-12));
+        // The Hamiltonian iteration alone (no golden-section polish) must already be within
+        // its certified gap 2 rel_tol of the maximum.
+        HinfNormOptions raw;
+        raw.polish_peak = false;
+        const auto r0 = hinf_norm(sys, raw);
+        REQUIRE(r0.ok);
+        CHECK(std::abs(r0.norm - g.refined) <= (2.0 * raw.rel_tol + 1e-12) * g.refined);
+        CHECK(r0.upper >= g.refined * (1.0 - 1e-12));
     }
 }
 
@@ -356,6 +364,30 @@ TEST_CASE("hinf_norm: stiff model (poles 0.1, 1.2e7 rad/s and the resonance)", "
         const GridMax g = grid_max(sys, logspace(-3.0, 9.0, 6000));
         CHECK(r.norm >= g.grid_max * (1.0 - 1e-12));  // grid rounding, conditioning ~150
         CHECK_THAT(r.norm, Catch::Matchers::WithinRel(g.refined, 1e-9));
+    }
+    SECTION("parallel, mixed by an orthogonal similarity (dense A with 1.2e7 entries)") {
+        // The hard case for the imaginary-axis test: without the block structure the crossings
+        // near 510 rad/s are computed with |Re| ~ 44 sqrt(eps)|lambda|. The iteration alone
+        // (no polish) must still certify the norm.
+        const StateSpace s0 = parallel(parallel(lowpass(0.1, 300.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
+        std::mt19937 gen(7);
+        std::uniform_real_distribution<double> u(-1.0, 1.0);
+        MatrixXd R(4, 4);
+        for (Index i = 0; i < R.size(); ++i) R.data()[i] = u(gen);
+        const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(R).householderQ();
+        const StateSpace sys(Q.transpose() * s0.A * Q, Q.transpose() * s0.B, s0.C * Q, s0.D);
+        HinfNormOptions raw;
+        raw.polish_peak = false;
+        const auto r = hinf_norm(sys, raw);
+        REQUIRE(r.ok);
+        const GridMax g = grid_max(sys, logspace(-3.0, 9.0, 6000));
+        // Forming Q^T A Q perturbs A by eps*1.2e7 ~ 3e-9 absolute, i.e. the resonance's real
+        // part (1.79) by ~1e-9 relative; both evaluations see the same rounded matrices, but
+        // the dense-LU reference rounds differently from the Hessenberg path: 1e-9 + 2 rel_tol.
+        CHECK(std::abs(r.norm - g.refined) <= (2.0 * raw.rel_tol + 1e-9) * g.refined);
+        CHECK(r.upper >= g.refined * (1.0 - 1e-9));
+        // and the transfer function is (up to that perturbation) the unmixed one's
+        CHECK_THAT(r.norm, Catch::Matchers::WithinRel(hinf_norm(s0).norm, 1e-8));
     }
 }
 
