@@ -1,0 +1,114 @@
+// gen_fig4: Fig. 4, singular values of (a) the shaped plant G_s = W2 G W1 of Eq. (12) (both
+// channels, L_DOB and L_x) and (b) the controller K = W1 K_inf W2 of Eq. (14) (K_DOB and K_x).
+// Ledger rows ld_bandwidth_hz and lx_bandwidth_hz: the loop bandwidth of the target loop
+// shapes L_DOB and L_x (Sec. 3), taken as the 0 dB crossover of |L|.
+//
+// Writes data/fig4a.dat, data/fig4b.dat and data/fig4.json.
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "analysis/dob_analysis.hpp"
+#include "analysis/freqresp.hpp"
+#include "design.hpp"
+#include "generator.hpp"
+#include "lti/interconnect.hpp"
+
+using namespace dobshape;
+using namespace dobshape::paper;
+using report::Comparison;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string f(double v, int digits = 4) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    return b;
+}
+
+double db(double x) { return 20.0 * std::log10(x); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    return run_generator(argc, argv, "gen_fig4", [](GeneratorContext& ctx) {
+        const PaperDesign& pd = paper_design();
+        const std::vector<double> fhz = logspace(-2.0, 5.0, 1400);
+        std::vector<double> w(fhz.size());
+        for (std::size_t i = 0; i < w.size(); ++i) w[i] = 2.0 * kPi * fhz[i];
+
+        // (a) G_s: the channels and the singular values of the block-diagonal model.
+        const FrequencyResponse fd(pd.dob.Gs), fx(pd.x.Gs);
+        const Eigen::MatrixXd sv_full = FrequencyResponse(pd.full.Gs).sigma(w);
+        const FrequencyResponse kd(pd.dob.K), kx(pd.x.K);
+        const Eigen::MatrixXd svk_full = FrequencyResponse(pd.full.K).sigma(w);
+        std::ostringstream da, dbk;
+        da << "# Fig. 4(a): f_Hz |L_DOB| dB |L_x| dB sigma1(G_s) dB sigma2(G_s) dB\n";
+        dbk << "# Fig. 4(b): f_Hz |K_DOB| dB |K_x| dB sigma1(K) dB sigma2(K) dB\n";
+        double blk = 0.0;  // block-diagonal singular values vs sorted channel magnitudes
+        for (std::size_t i = 0; i < w.size(); ++i) {
+            const double ld = std::abs(fd.at(w[i])(0, 0)), lx = std::abs(fx.at(w[i])(0, 0));
+            const double cd_ = std::abs(kd.at(w[i])(0, 0)), cx = std::abs(kx.at(w[i])(0, 0));
+            const Index c = static_cast<Index>(i);
+            blk = std::max(blk, std::abs(sv_full(0, c) - std::max(ld, lx)) / std::max(ld, lx));
+            blk = std::max(blk, std::abs(sv_full(1, c) - std::min(ld, lx)) / std::min(ld, lx));
+            blk = std::max(blk, std::abs(svk_full(0, c) - std::max(cd_, cx)) / std::max(cd_, cx));
+            blk = std::max(blk, std::abs(svk_full(1, c) - std::min(cd_, cx)) / std::min(cd_, cx));
+            char line[200];
+            std::snprintf(line, sizeof line, "%.6e %.6f %.6f %.6f %.6f\n", fhz[i], db(ld), db(lx), db(sv_full(0, c)),
+                          db(sv_full(1, c)));
+            da << line;
+            std::snprintf(line, sizeof line, "%.6e %.6f %.6f %.6f %.6f\n", fhz[i], db(cd_), db(cx), db(svk_full(0, c)),
+                          db(svk_full(1, c)));
+            dbk << line;
+        }
+        ctx.write_data("fig4a.dat", da.str());
+        ctx.write_data("fig4b.dat", dbk.str());
+
+        const double wlo = 2.0 * kPi * 1e-2, whi = 2.0 * kPi * 1e5;
+        const double bd = gain_crossover(pd.dob.Gs, wlo, whi) / (2.0 * kPi);
+        const double bx = gain_crossover(pd.x.Gs, wlo, whi) / (2.0 * kPi);
+        // The achieved loops K_inf G_s, for comparison (the paper's numbers describe the targets).
+        const double bd_ach = gain_crossover(series(pd.dob.Gs, pd.dob.K_inf), wlo, whi) / (2.0 * kPi);
+        const double bx_ach = gain_crossover(series(pd.x.Gs, pd.x.K_inf), wlo, whi) / (2.0 * kPi);
+        const double ld_dc = db(std::abs(fd.at(0.0)(0, 0)));
+        // -20 dB/decade check of L_x between 1 Hz and a decade below its crossover.
+        const double slope_x = (db(std::abs(fx.at(2.0 * kPi * bx / 10.0)(0, 0))) - db(std::abs(fx.at(2.0 * kPi * 1.0)(0, 0)))) /
+                               std::log10(bx / 10.0);
+
+        nlohmann::json j;
+        j["ld_bandwidth_hz"] = bd;
+        j["lx_bandwidth_hz"] = bx;
+        j["ld_achieved_crossover_hz"] = bd_ach;
+        j["lx_achieved_crossover_hz"] = bx_ach;
+        j["ld_dc_gain_db"] = ld_dc;
+        j["lx_slope_db_per_decade_1hz_to_fc_over_10"] = slope_x;
+        j["block_diagonal_sigma_max_rel"] = blk;
+        ctx.write_data("fig4.json", j.dump(2) + "\n");
+        std::printf("L_DOB: 0 dB crossover %.3f Hz (DC %.3f dB); L_x: %.3f Hz, slope %.2f dB/dec; achieved K_inf G_s: %.3f, %.3f Hz\n",
+                    bd, ld_dc, bx, slope_x, bd_ach, bx_ach);
+
+        const std::string why = " Bandwidth = 0 dB crossover of |L| (lowest crossing from above) of the target loop shape, "
+                                "the shaped plant channel of Eq. (12).";
+        ctx.claims.add({"ld_bandwidth_hz", "Sec. 3, Fig. 4(a)", "bandwidth of L_DOB = W_DOB2 G_x W_DOB1 (0 dB crossover of |L_DOB|)",
+                        "Hz", 50.0, bd, 5.0, "'50Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
+                        Comparison::Within, "paper", "reproduced",
+                        "crossover " + f(bd, 4) + " Hz; L_DOB DC gain " + f(ld_dc, 3) +
+                            " dB (paper: 3 dB), so the 0 dB crossover is also the -3 dB-from-DC point of the low-pass; "
+                            "achieved loop K_inf L_DOB crosses at " + f(bd_ach, 4) + " Hz." + why});
+        ctx.claims.add({"lx_bandwidth_hz", "Sec. 3, Fig. 4(a)", "bandwidth of L_x = W_x2 G_x W_x1 (0 dB crossover of |L_x|)", "Hz",
+                        100.0, bx, 5.0, "'100Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
+                        Comparison::Within, "paper", "reproduced",
+                        "crossover " + f(bx, 4) + " Hz; slope from 1 Hz to a decade below crossover " + f(slope_x, 3) +
+                            " dB/dec (paper: -20); achieved loop K_inf L_x crosses at " + f(bx_ach, 4) + " Hz." + why});
+        ctx.claims.add({"fig4_block_diagonal_sigma", "Eq. (12), (14)",
+                        "singular values of block-diagonal G_s and K equal the sorted channel magnitudes (max rel. diff)", "",
+                        0.0, blk, 1e-7,
+                        "W_x1 has poles 8 decades apart: relative rounding ~ eps x 1e8 ~ 2e-8; five times that",
+                        Comparison::Within, "invariant", "reproduced", ""});
+    });
+}

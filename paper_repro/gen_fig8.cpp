@@ -1,0 +1,120 @@
+// gen_fig8: Fig. 8, the output sensitivity d_out -> y of Fig. 3 with and without the DOB, for
+// both readings of Fig. 3 defined in synthesis/dob.hpp:
+//   without DOB        S_0 = (1 - G_x K_x)^-1
+//   (a) inner loop     u = K_x (y - r) + K_DOB y,           S_a = (1 - G_x K_x - G_x K_DOB)^-1
+//   (b) classical DOB  u = (1 - Q)^-1 (u_x - Q G_x^-1 y),   S_b = (1 - G_x K_DOB)^-1 (1 - G_x K_x)^-1
+// (K_x, K_DOB = W1 K_inf W2 of Eq. (14), positive feedback u = K y.)
+//
+// Writes data/fig8.dat, data/fig8.json and the ledger rows s_peak_db (reading (a), the reading
+// of Sec. 3: "K_DOB ... the independent inner loop controller, and K_x as the outer
+// controller"), s_peak_db_classical (reading (b)), s_lowfreq_improvement (both readings).
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "analysis/freqresp.hpp"
+#include "analysis/hinf_norm.hpp"
+#include "design.hpp"
+#include "generator.hpp"
+#include "synthesis/dob.hpp"
+
+using namespace dobshape;
+using namespace dobshape::paper;
+using report::Comparison;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string f(double v, int digits = 4) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    return b;
+}
+
+struct Peak {
+    double db, hz;
+};
+
+Peak peak(const StateSpace& S, const char* what) {
+    if (!S.is_stable()) throw NumericalFailure(std::string("gen_fig8: closed loop ") + what + " is unstable");
+    const HinfNormResult h = hinf_norm(S);
+    if (!h.ok) throw NumericalFailure(std::string("gen_fig8: H-inf norm of ") + what + ": " + h.failure);
+    return {20.0 * std::log10(h.norm), h.peak_frequency / (2.0 * kPi)};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    return run_generator(argc, argv, "gen_fig8", [](GeneratorContext& ctx) {
+        const PaperDesign& pd = paper_design();
+        const CaseStudy& cs = case_study();
+        const StateSpace& Kx = pd.x.K;
+        const StateSpace& Kd = pd.dob.K;
+        const StateSpace S0 = dob_output_sensitivity(cs.Gx, Kx, nullptr, Fig3Reading::InnerLoop);
+        const StateSpace Sa = dob_output_sensitivity(cs.Gx, Kx, &Kd, Fig3Reading::InnerLoop);
+        const StateSpace Sb = dob_output_sensitivity(cs.Gx, Kx, &Kd, Fig3Reading::Classical);
+        const Peak p0 = peak(S0, "without DOB"), pa = peak(Sa, "(a) inner loop"), pb = peak(Sb, "(b) classical");
+
+        const std::vector<double> fhz = logspace(-1.0, 4.0, 1500);
+        const FrequencyResponse f0(S0), fa(Sa), fb(Sb);
+        std::ostringstream dat;
+        dat << "# Fig. 8: output sensitivity d_out -> y. f_Hz |S| dB: without DOB, (a) inner loop, (b) classical DOB\n";
+        // Low-frequency claim: on f <= 50 Hz the DOB must lower |S| at every grid point.
+        double worst_a = -1e300, worst_b = -1e300;  // max over f <= 50 Hz of 20 log10(|S_dob|/|S_0|)
+        double at1_a = 0.0, at1_b = 0.0;
+        for (const double fz : fhz) {
+            const double w = 2.0 * kPi * fz;
+            const double s0 = std::abs(f0.at(w)(0, 0)), sa = std::abs(fa.at(w)(0, 0)), sb = std::abs(fb.at(w)(0, 0));
+            char line[160];
+            std::snprintf(line, sizeof line, "%.6e %.6f %.6f %.6f\n", fz, 20.0 * std::log10(s0), 20.0 * std::log10(sa),
+                          20.0 * std::log10(sb));
+            dat << line;
+            if (fz <= 50.0) {
+                worst_a = std::max(worst_a, 20.0 * std::log10(sa / s0));
+                worst_b = std::max(worst_b, 20.0 * std::log10(sb / s0));
+            }
+        }
+        {
+            const double w1 = 2.0 * kPi;
+            const double s0 = std::abs(f0.at(w1)(0, 0));
+            at1_a = 20.0 * std::log10(std::abs(fa.at(w1)(0, 0)) / s0);
+            at1_b = 20.0 * std::log10(std::abs(fb.at(w1)(0, 0)) / s0);
+        }
+        ctx.write_data("fig8.dat", dat.str());
+
+        nlohmann::json j;
+        j["peak_db"] = {{"without", p0.db}, {"inner_loop", pa.db}, {"classical", pb.db}};
+        j["peak_hz"] = {{"without", p0.hz}, {"inner_loop", pa.hz}, {"classical", pb.hz}};
+        j["lowfreq_worst_ratio_db"] = {{"inner_loop", worst_a}, {"classical", worst_b}};
+        j["ratio_at_1hz_db"] = {{"inner_loop", at1_a}, {"classical", at1_b}};
+        ctx.write_data("fig8.json", j.dump(2) + "\n");
+        std::printf("peaks: without %.3f dB @ %.1f Hz, (a) %.3f dB @ %.1f Hz, (b) %.3f dB @ %.1f Hz\n", p0.db, p0.hz,
+                    pa.db, pa.hz, pb.db, pb.hz);
+        std::printf("below 50 Hz worst |S_dob/S_0|: (a) %.3f dB, (b) %.3f dB; at 1 Hz: (a) %.2f dB, (b) %.2f dB\n",
+                    worst_a, worst_b, at1_a, at1_b);
+
+        const std::string about = "'about 4dB': read as 4 dB to the nearest dB, half a unit = 0.5 dB";
+        ctx.claims.add({"s_peak_db", "Sec. 4, Fig. 8",
+                        "peak of the output sensitivity |S| with DOB, reading (a) of Fig. 3 (inner loop, u = K_x(y-r) + K_DOB y)",
+                        "dB", 4.0, pa.db, 0.5, about, Comparison::Within, "paper", "reproduced",
+                        "(a) " + f(pa.db, 4) + " dB at " + f(pa.hz, 4) + " Hz; (b) classical " + f(pb.db, 4) +
+                            " dB at " + f(pb.hz, 4) + " Hz; without DOB " + f(p0.db, 4) + " dB at " + f(p0.hz, 4) + " Hz"});
+        ctx.claims.add({"s_peak_db_classical", "Sec. 4, Fig. 8",
+                        "peak of |S| with DOB, reading (b) of Fig. 3 (classical DOB, u = (1-Q)^-1(u_x - Q G^-1 y))", "dB",
+                        4.0, pb.db, 0.5, about, Comparison::Within, "paper", "reproduced",
+                        "(b) " + f(pb.db, 4) + " dB at " + f(pb.hz, 4) + " Hz"});
+        ctx.claims.add({"s_peak_within_6db", "Sec. 4", "peak |S| with DOB (worse of readings (a), (b)) meets the 6 dB specification",
+                        "dB", 6.0, std::max(pa.db, pb.db), 0.0, "a bound stated in the text, no rounding",
+                        Comparison::AtMost, "paper", "reproduced", ""});
+        ctx.claims.add({"s_lowfreq_improvement", "Sec. 4, Fig. 8",
+                        "max over 0.1..50 Hz of 20 log10(|S_DOB|/|S_noDOB|), worse of readings (a) and (b): < 0 means "
+                        "the DOB improves the sensitivity everywhere below 50 Hz",
+                        "dB", 0.0, std::max(worst_a, worst_b), 0.0, "a qualitative statement: strict, no tolerance",
+                        Comparison::AtMost, "paper", "reproduced",
+                        "worst below 50 Hz: (a) " + f(worst_a, 3) + " dB, (b) " + f(worst_b, 3) + " dB; at 1 Hz: (a) " +
+                            f(at1_a, 3) + " dB, (b) " + f(at1_b, 3) + " dB"});
+    });
+}
