@@ -96,7 +96,6 @@ CHROMIUM ?= chromium
 .PHONY: docs docs-check
 
 docs: figures
-	$(BIN)/ledger --claims $(CLAIMS) --out $(BUILD) --no-fail > /dev/null
 	rm -rf $(DOCS)/pages $(DOCS)/html
 	python3 docs/build_pages.py --pages docs/pages --ledger $(BUILD)/ledger.json --figures $(FIGDIR) --out $(DOCS)/pages
 	( cat docs/Doxyfile; \
@@ -110,3 +109,13 @@ docs: figures
 
 docs-check: docs
 	python3 docs/check_docs.py --html $(DOCS)/html --pages $(DOCS)/pages --shots $(DOCS)/screenshots --chromium $(CHROMIUM)
+
+# --- sanitizers (issue 7) ----------------------------------------------------------
+# make sanitize: the test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+ASAN_BUILD ?= build-asan
+.PHONY: sanitize
+sanitize:
+	$(CMAKE) -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOBSHAPE_SANITIZE=ON $(CMAKE_FLAGS)
+	$(CMAKE) --build $(ASAN_BUILD) -j$(JOBS) --target dobshape_tests dobshape_cli
+	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS)
+# --- end sanitizers (issue 7) ------------------------------------------------------

@@ -75,13 +75,17 @@ def htmlonly(s):
 
 
 def summary(claims):
-    paper = [c for c in claims if c.get("kind") == "paper"]
-    inv = [c for c in claims if c.get("kind") != "paper"]
+    hyp = ("forensics_", "recon_")
+    paper = [c for c in claims if c.get("kind") == "paper" and not c["id"].startswith(hyp)]
+    nhyp = len([c for c in claims if c["id"].startswith(hyp)])
+    inv = [c for c in claims if c.get("kind") != "paper" and not c["id"].startswith(hyp)]
     rep = [c for c in paper if (c.get("verdict") or verdict(c)) == "reproduced"]
     inv_ok = [c for c in inv if (c.get("verdict") or verdict(c)) == "reproduced"]
-    head = ("<p><b>%d</b> ledger rows: <b>%d</b> claims of the paper (or measured hypotheses about them), "
-            "<b>%d</b> reproduced, <b>%d</b> not reproduced; <b>%d</b> invariants, <b>%d</b> hold.</p>"
-            % (len(claims), len(paper), len(rep), len(paper) - len(rep), len(inv), len(inv_ok)))
+    head = ("<p><b>%d</b> ledger rows: <b>%d</b> claims of the paper computed from the printed data, "
+            "<b>%d</b> reproduced, <b>%d</b> not reproduced; <b>%d</b> invariants, <b>%d</b> hold; <b>%d</b> rows "
+            "of forensics and of the reconstructed design (measured hypotheses, ids <code>forensics_*</code> and "
+            "<code>recon_*</code>), on their own pages.</p>"
+            % (len(claims), len(paper), len(rep), len(paper) - len(rep), len(inv), len(inv_ok), nhyp))
     return head + rows_table(paper, full=False)
 
 

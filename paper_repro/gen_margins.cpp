@@ -65,8 +65,10 @@ ChannelNumbers channel(const LoopShapingDesign& d) {
 
 int main(int argc, char** argv) {
     return run_generator(argc, argv, "gen_margins", [](GeneratorContext& ctx) {
+        //! [margins_design]
         const PaperDesign& pd = paper_design();
         const ChannelNumbers dob = channel(pd.dob), x = channel(pd.x), full = channel(pd.full);
+        //! [margins_design]
 
         nlohmann::json j;
         auto put = [&](const char* name, const ChannelNumbers& c, const LoopShapingDesign& d) {
