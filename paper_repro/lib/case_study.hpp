@@ -38,6 +38,9 @@ inline constexpr double kTrackPitch = 100e-9;
 inline constexpr double kPaperEpsMax = 0.626;
 /// γ = kGammaFactor · γ_min (step ④, Sec. 3).
 inline constexpr double kGammaFactor = 1.1;
+/// Relative parameter variations of Sec. 4 (Fig. 9): ωn within ±15 %, ζ within ±5 %.
+inline constexpr double kWnVariation = 0.15;
+inline constexpr double kZetaVariation = 0.05;
 
 /// The two channels of Eq. (12) as state-space models.
 struct CaseStudy {

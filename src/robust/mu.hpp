@@ -1,0 +1,148 @@
+#pragma once
+/// \file mu.hpp
+/// \brief Structured singular value μ: mixed real/complex upper bound with D and G scalings,
+///        the complex-only D-scaling bound, a certified lower bound, frequency sweeps, and
+///        the brute-force robust-stability margin for real parameters (Fig. 9).
+///
+/// Mathematics. For Δ in the block structure 𝚫 (repeated real scalars δ I_r, repeated complex
+/// scalars, full complex blocks), μ(M) = 1 / min{σ̄(Δ) : Δ ∈ 𝚫, det(I − MΔ) = 0}.
+///  - Upper bound (Fan–Tits–Doyle 1991): μ(M) ≤ β if there are D > 0 commuting with 𝚫 (full
+///    Hermitian r×r blocks for repeated scalars, d I for full blocks) and G = Gᴴ (nonzero only
+///    on the real blocks, full Hermitian r×r) with  MᴴDM + j(GM − MᴴG) − β²D ≤ 0.
+///    The smallest such β² is λ_max of the pencil (MᴴDM + j(GM − MᴴG), D), minimized over
+///    (D, G) (a quasiconvex generalized-eigenvalue problem). Here D = LLᴴ (block Cholesky,
+///    positive diagonal through exp), G Hermitian, and the maximum eigenvalue is smoothed by a
+///    log-sum-exp at decreasing temperatures and minimized by BFGS with analytic gradients
+///    (dλ = vᴴ(dA − λ dD)v, vᴴDv = 1). No LMI solver: any (D, G) gives a valid bound, the
+///    optimization only decides how tight it is; the returned certificate is re-evaluated
+///    exactly. With G = 0 and every block treated as complex the same routine gives the
+///    complex D-scaling bound min σ̄(D^½ M D^-½), started from Osborne balancing.
+///  - Lower bound: μ(M) = max over the unit ball of 𝚫 of the real spectral radius ρ_R(MΔ)
+///    (Young–Doyle). A power iteration on the alignment conditions (Packard–Doyle, Young–Doyle:
+///    Δ ← the structured Δ aligning the left and right eigenvectors of MΔ) produces candidates;
+///    every candidate is *certified* by locating a real eigenvalue λ of MΔ(t) along a
+///    one-parameter family (phase of the complex blocks; for real blocks the boundary of the
+///    box in pairs of parameters) and returning Δ = Δ(t)/λ with det(I − MΔ) = 0. For two real
+///    blocks the boundary search is exhaustive, so the bound is exact up to the scan resolution.
+///
+/// Usage:
+/// \code
+/// BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
+/// MuBounds b = mu_bounds(M_jw, s);     // b.upper.bound, b.upper.D, b.upper.G, b.lower.Delta
+/// MuSweep sw = mu_sweep(Mss, s, mu_frequency_grid(Mss, -1, 6, 400));
+/// \endcode
+/// Cost: per frequency a few hundred Hermitian eigenproblems of the size of M (3×3 for Fig. 9).
+/// Sources: M. K. H. Fan, A. L. Tits, J. C. Doyle, IEEE TAC 36 (1991) 25–38; P. M. Young,
+/// M. P. Newlin, J. C. Doyle, Int. J. Robust Nonlinear Control 5 (1995); P. M. Young, J. C. Doyle,
+/// IEEE TAC 42 (1997) 123–128; A. Packard, J. C. Doyle, Automatica 29 (1993) 71–109.
+#include <functional>
+#include <vector>
+
+#include "lti/state_space.hpp"
+
+namespace dobshape {
+
+enum class BlockType {
+    RealScalar,     ///< δ I_size, δ real
+    ComplexScalar,  ///< δ I_size, δ complex
+    ComplexFull,    ///< a full complex size × size block
+};
+
+struct Block {
+    BlockType type = BlockType::ComplexFull;
+    Index size = 1;
+};
+
+/// A block-diagonal structure; the blocks occupy consecutive rows/columns of Δ.
+struct BlockStructure {
+    std::vector<Block> blocks;
+    Index dim() const;
+    bool has_real() const;
+    bool has_complex() const;
+    /// The same structure with every real scalar made complex (for the complex-only bound).
+    BlockStructure complexified() const;
+    /// \throws InvalidArgument for an empty structure or a block size < 1.
+    void validate() const;
+};
+
+/// Upper-bound certificate: β = bound, with MᴴDM + j(GM − MᴴG) − β²D ≤ 0 (checked: gap).
+struct MuUpperBound {
+    double bound = 0.0;
+    MatrixXcd D;   ///< Hermitian positive definite, commutes with Δ
+    MatrixXcd G;   ///< Hermitian, nonzero only on real blocks (zero for the complex bound)
+    double lmi_max_eig = 0.0;  ///< λ_max(D^-½(MᴴDM + j(GM − MᴴG) − β²D)D^-½) at the returned β (≤ ~0)
+    int iterations = 0;
+};
+
+/// Lower-bound certificate: Δ in the structure, σ̄(Δ) = 1/bound, det(I − MΔ) ≈ 0.
+struct MuLowerBound {
+    double bound = 0.0;
+    MatrixXcd Delta;           ///< empty when no destabilizing Δ was found (bound = 0)
+    double sigma_min = 0.0;    ///< σ_min(I − MΔ) (0 for an exact certificate)
+};
+
+struct MuOptions {
+    int max_bfgs_iterations = 60;  ///< per smoothing temperature
+    /// stop the upper-bound optimization once upper ≤ (1 + gap_tol) · lower (lower known)
+    double gap_tol = 1e-4;
+    int power_iterations = 30;
+    int power_starts = 3;
+    int boundary_points = 48;  ///< scan points per box edge / per 2π of phase
+    unsigned seed = 1;
+};
+
+struct MuBounds {
+    MuUpperBound upper;          ///< mixed D–G bound
+    MuUpperBound upper_complex;  ///< complex D bound (every block complex)
+    MuLowerBound lower;
+};
+
+/// Mixed upper bound. \p warm (optional) starts from a previous certificate (D, G).
+MuUpperBound mu_upper_mixed(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {},
+                            const MuUpperBound* warm = nullptr, double lower_known = 0.0);
+/// Complex D-scaling upper bound (real blocks treated as complex), Osborne start.
+MuUpperBound mu_upper_complex(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {},
+                              const MuUpperBound* warm = nullptr);
+/// Certified lower bound.
+MuLowerBound mu_lower(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {});
+/// All three at one frequency (lower first, so the upper optimization can stop at the gap).
+MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {});
+
+/// Re-evaluates an upper certificate: the smallest β with MᴴDM + j(GM − MᴴG) ≤ β²D.
+/// \throws InvalidArgument if D is not positive definite or the blocks do not commute.
+double mu_upper_from_certificate(const MatrixXcd& M, const BlockStructure& s, const MatrixXcd& D, const MatrixXcd& G);
+
+/// Frequency grid: n_base log points in [10^lo, 10^hi] plus, around every pole of \p sys with
+/// damping below \p damping_threshold, n_mode points spread over ± 30 half-bandwidths
+/// (|Re p|) around |Im p| (denser at the centre). Sorted, duplicates removed.
+std::vector<double> mu_frequency_grid(const StateSpace& sys, double lo_exp, double hi_exp, std::size_t n_base,
+                                      double damping_threshold = 0.05, std::size_t n_mode = 60);
+
+struct MuSweep {
+    std::vector<double> w;
+    std::vector<MuBounds> bounds;
+    double peak_upper = 0.0, peak_lower = 0.0, peak_upper_complex = 0.0;
+    double w_peak_upper = 0.0, w_peak_lower = 0.0;
+};
+
+/// Bounds at every grid frequency of M(jω), then golden-section refinement of the upper and
+/// lower peaks between the neighbours of the best grid points (refined points are appended
+/// and the result re-sorted).
+MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector<double>& w, const MuOptions& o = {});
+
+/// Brute-force robust-stability margin for real parameters: the largest k such that
+/// abscissa(δ) < 0 for every δ with ‖δ‖∞ ≤ k, found along rays from δ = 0 through the
+/// boundary of the unit box (first sign change on a scan of k ∈ (0, k_hi], then bisection),
+/// the worst ray refined by golden section. For Fig. 9, μ_peak = 1/k_max.
+struct RayMargin {
+    double k_max = 0.0;      ///< +inf if no instability up to k_hi on any ray
+    VectorXd worst_delta;    ///< δ at k_max on the worst ray
+    long evaluations = 0;
+};
+/// \param abscissa  max Re of the closed-loop eigenvalues at δ (n_params entries)
+/// \throws InvalidArgument unless n_params is 1 or 2, n_rays ≥ 4, k_hi > 0;
+///         NumericalFailure if the nominal point is unstable.
+RayMargin rs_margin_bruteforce(const std::function<double(const VectorXd&)>& abscissa, Index n_params, int n_rays,
+                               double k_hi, int n_scan = 60);
+
+}  // namespace dobshape
