@@ -1,0 +1,243 @@
+#include "export/firmware.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "analysis/freqresp.hpp"
+#include "io/spec.hpp"
+#include "linalg/lyapunov.hpp"
+#include "lti/interconnect.hpp"
+
+namespace dobshape::firmware {
+
+namespace {
+
+using json = nlohmann::json;
+using cd = std::complex<double>;
+
+/// Square-root balanced realization of a stable minimal discrete model, or nullopt.
+bool square_root_balance(const StateSpace& G, StateSpace& out, VectorXd& hsv, std::string& why) {
+    if (G.nx() == 0) {
+        out = G;
+        why = "static gain";
+        return true;
+    }
+    if (!G.is_stable()) {
+        why = "unstable: Gramians do not exist";
+        return false;
+    }
+    const MatrixXd P = dlyap(G.A, G.B * G.B.transpose());
+    const MatrixXd Qo = dlyap(G.A.transpose(), G.C.transpose() * G.C);
+    auto sqrt_factor = [](const MatrixXd& W) {  // W = L Lᵀ via the symmetric eigendecomposition
+        Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (W + W.transpose()));
+        return (es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal()).eval();
+    };
+    const MatrixXd Lc = sqrt_factor(P), Lo = sqrt_factor(Qo);
+    Eigen::JacobiSVD<MatrixXd> svd(Lo.transpose() * Lc, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    hsv = svd.singularValues();
+    // a Hankel singular value at rounding level of the largest one means a (numerically)
+    // non-minimal model: the balancing transformation would be singular. n·1e3·eps relative.
+    if (!(hsv(hsv.size() - 1) > 1e3 * static_cast<double>(G.nx()) * std::numeric_limits<double>::epsilon() * hsv(0))) {
+        why = "numerically non-minimal (smallest Hankel singular value at rounding level)";
+        return false;
+    }
+    const VectorXd s_isqrt = hsv.cwiseSqrt().cwiseInverse();
+    const MatrixXd T = Lc * svd.matrixV() * s_isqrt.asDiagonal();
+    const MatrixXd Ti = s_isqrt.asDiagonal() * svd.matrixU().transpose() * Lo.transpose();
+    out = StateSpace(Ti * G.A * T, Ti * G.B, G.C * T, G.D, G.Ts);
+    why = "square-root balanced";
+    return true;
+}
+
+double sos_vs_ss(const Sos& s, const StateSpace& Gd, const std::vector<double>& w) {
+    const FrequencyResponse fr(Gd);
+    double m = 0.0;
+    for (double wk : w) {
+        const cd h = fr.at(wk)(0, 0);
+        if (std::abs(h) > 0.0) m = std::max(m, std::abs(evaluate(s, wk) - h) / std::abs(h));
+    }
+    return m;
+}
+
+json sos_json(const Sos& s) {
+    json a = json::array();
+    for (const Biquad& q : s.sections) a.push_back({q.b0, q.b1, q.b2, 1.0, q.a1, q.a2});
+    return a;
+}
+
+json quant_json(const QuantizationReport& q) {
+    return {{"bound_abs", q.bound_abs},       {"bound_rel", q.bound_rel}, {"measured_abs", q.measured_abs},
+            {"measured_rel", q.measured_rel}, {"at_rad_s", q.at_rad_s},  {"grid_points", q.points}};
+}
+
+std::string g17(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return b;
+}
+std::string g9f(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.9gf", static_cast<double>(static_cast<float>(v)));
+    std::string s = b;
+    // a float literal needs a '.' or an exponent before the suffix
+    if (s.find_first_of(".eEn") == std::string::npos) s.insert(s.size() - 1, ".0");
+    return s;
+}
+
+void c_matrix(std::ostringstream& o, const std::string& type, const std::string& name, const MatrixXd& M, bool as_float) {
+    if (M.rows() == 0 || M.cols() == 0) {
+        o << "/* " << name << ": empty (" << M.rows() << "x" << M.cols() << ") */\n";
+        return;
+    }
+    o << "static const " << type << " " << name << "[" << M.rows() << "][" << M.cols() << "] = {\n";
+    for (Index i = 0; i < M.rows(); ++i) {
+        o << "    {";
+        for (Index k = 0; k < M.cols(); ++k) o << (k ? ", " : "") << (as_float ? g9f(M(i, k)) : g17(M(i, k)));
+        o << "}" << (i + 1 < M.rows() ? "," : "") << "\n";
+    }
+    o << "};\n";
+}
+
+}  // namespace
+
+ExportedFilter export_filter(const std::string& name, const std::string& description, const StateSpace& F, double Ts,
+                             double prewarp_rad_s) {
+    if (!F.is_continuous()) throw InvalidArgument("export " + name + ": the filter must be continuous-time");
+    if (!(Ts > 0.0) || !std::isfinite(Ts)) throw InvalidArgument("export: sample time must be finite and > 0");
+    ExportedFilter e;
+    e.name = name;
+    e.description = description;
+    e.continuous = F.nx() ? minreal(F).sys : F;
+    const double w_nyq = std::numbers::pi / Ts;
+    StateSpace slow = e.continuous;
+    bool fast = false;
+    const VectorXcd p = e.continuous.poles();
+    for (Index i = 0; i < p.size(); ++i) fast = fast || std::abs(p[i]) > w_nyq;
+    if (fast) {
+        const ResidualizationResult rr = residualize_fast_modes(e.continuous, w_nyq);
+        slow = rr.sys;
+        e.residualized_poles = rr.removed_poles;
+    }
+    e.discrete = c2d_tustin(slow, Ts, prewarp_rad_s);
+    const std::vector<double> grid = nyquist_grid(Ts);
+    if (e.continuous.nu() == 1 && e.continuous.ny() == 1) {
+        e.has_sos = true;
+        e.zpk = tustin_zpk(siso_zpk(slow), Ts, prewarp_rad_s);
+        e.sos = zpk_to_sos(e.zpk);
+        e.sos_vs_ss_rel_error = sos_vs_ss(e.sos, e.discrete, grid);
+        e.quant_sos = quantization(e.sos, grid);
+    }
+    if (!square_root_balance(e.discrete.nx() ? minreal(e.discrete).sys : e.discrete, e.balanced,
+                             e.hankel_singular_values, e.balancing)) {
+        e.balancing = "diagonal power-of-two balancing (" + e.balancing + ")";
+        e.balanced = balance(e.discrete);
+        e.hankel_singular_values.resize(0);
+    }
+    if (e.has_sos) e.quant_ss = quantization(e.balanced, grid);
+    e.continuous_match = low_frequency_match(e.continuous, e.discrete, 0.1 * w_nyq);
+    return e;
+}
+
+Export export_design(const io::DesignRun& run, double prewarp_rad_s) {
+    if (!run.spec.sample_rate_hz) throw InvalidArgument("sample_rate_hz: required by export");
+    Export x;
+    x.Ts = 1.0 / *run.spec.sample_rate_hz;
+    x.prewarp_rad_s = prewarp_rad_s;
+    if (run.Q_min)
+        x.filters.push_back(export_filter("Q", "Q-filter of Eq. (10), Q = -K G (1 - K G)^-1", *run.Q_min, x.Ts, prewarp_rad_s));
+    x.filters.push_back(export_filter("K", "controller K = W1 K_inf W2, positive feedback u = K y", run.design.K, x.Ts,
+                                      prewarp_rad_s));
+    return x;
+}
+
+json to_json(const Export& x) {
+    json j;
+    j["sample_time_s"] = x.Ts;
+    j["discretization"] = x.prewarp_rad_s > 0 ? "tustin, prewarped" : "tustin";
+    j["prewarp_rad_s"] = x.prewarp_rad_s;
+    j["feedback_convention"] = "positive: u = K y";
+    j["sos_layout"] = "[b0, b1, b2, a0 = 1, a1, a2] per section; H(z) = gain * prod (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2)";
+    for (const ExportedFilter& e : x.filters) {
+        json f;
+        f["description"] = e.description;
+        f["continuous_order"] = e.continuous.nx();
+        json rp = json::array();
+        for (Index i = 0; i < e.residualized_poles.size(); ++i)
+            rp.push_back({e.residualized_poles[i].real(), e.residualized_poles[i].imag()});
+        f["residualized_poles"] = rp;
+        f["discrete_order"] = e.discrete.nx();
+        f["continuous_match_rel_error"] = e.continuous_match.max_rel_error;
+        f["continuous_match_at_rad_s"] = e.continuous_match.at_rad_s;
+        if (e.has_sos) {
+            f["zpk"] = io::zpk_to_json(e.zpk);
+            f["sos_double"] = sos_json(e.sos);
+            f["gain_double"] = e.sos.gain;
+            const Sos sf = round_to_float(e.sos);
+            f["sos_float"] = sos_json(sf);
+            f["gain_float"] = sf.gain;
+            f["sos_vs_ss_rel_error"] = e.sos_vs_ss_rel_error;
+            f["float_quantization_sos"] = quant_json(e.quant_sos);
+            f["float_quantization_ss"] = quant_json(e.quant_ss);
+        }
+        f["balancing"] = e.balancing;
+        f["hankel_singular_values"] = std::vector<double>(e.hankel_singular_values.data(),
+                                                          e.hankel_singular_values.data() + e.hankel_singular_values.size());
+        f["ss_double"] = io::ss_to_json(e.balanced);
+        f["ss_float"] = io::ss_to_json(round_to_float(e.balanced));
+        j["filters"][e.name] = f;
+    }
+    return j;
+}
+
+std::string to_c_header(const Export& x) {
+    std::ostringstream o;
+    o << "/* Generated by `dobshape export`. Do not edit.\n"
+      << " * Discretization: Tustin" << (x.prewarp_rad_s > 0 ? " prewarped at " + g17(x.prewarp_rad_s) + " rad/s" : "")
+      << ", sample time " << g17(x.Ts) << " s. Positive feedback: u = K y.\n"
+      << " * Sections: H(z) = gain * prod_k (b0 + b1 z^-1 + b2 z^-2) / (1 + a1 z^-1 + a2 z^-2),\n"
+      << " * each row {b0, b1, b2, 1, a1, a2}. State space: x[k+1] = A x[k] + B u[k], y[k] = C x[k] + D u[k].\n"
+      << " * The float bounds are first-order bounds on |H_float - H| from rounding the coefficients\n"
+      << " * (not the arithmetic) to single precision, maximized over a grid up to Nyquist. */\n"
+      << "#ifndef DOBSHAPE_EXPORT_H\n#define DOBSHAPE_EXPORT_H\n\n"
+      << "#define DOBSHAPE_SAMPLE_TIME_S " << g17(x.Ts) << "\n\n";
+    for (const ExportedFilter& e : x.filters) {
+        const std::string p = "dobshape_" + e.name;
+        o << "/* ---- " << e.name << ": " << e.description << " ---- */\n";
+        if (e.has_sos) {
+            const Sos sf = round_to_float(e.sos);
+            o << "/* float quantization, sections: |dH| <= " << g17(e.quant_sos.bound_abs) << " (relative "
+              << g17(e.quant_sos.bound_rel) << "), measured " << g17(e.quant_sos.measured_abs) << " */\n";
+            o << "/* float quantization, balanced state space: |dH| <= " << g17(e.quant_ss.bound_abs) << " (relative "
+              << g17(e.quant_ss.bound_rel) << "), measured " << g17(e.quant_ss.measured_abs) << " */\n";
+            o << "#define " << "DOBSHAPE_" << e.name << "_N_SECTIONS " << e.sos.sections.size() << "\n";
+            MatrixXd S(static_cast<Index>(e.sos.sections.size()), 6), Sf(S.rows(), 6);
+            for (Index i = 0; i < S.rows(); ++i) {
+                const Biquad& q = e.sos.sections[static_cast<std::size_t>(i)];
+                const Biquad& qf = sf.sections[static_cast<std::size_t>(i)];
+                S.row(i) << q.b0, q.b1, q.b2, 1.0, q.a1, q.a2;
+                Sf.row(i) << qf.b0, qf.b1, qf.b2, 1.0, qf.a1, qf.a2;
+            }
+            o << "static const double " << p << "_gain = " << g17(e.sos.gain) << ";\n";
+            o << "static const float " << p << "_gain_f = " << g9f(e.sos.gain) << ";\n";
+            c_matrix(o, "double", p + "_sos", S, false);
+            c_matrix(o, "float", p + "_sos_f", Sf, true);
+        }
+        o << "/* balanced state space (" << e.balancing << "), " << e.balanced.nx() << " states, " << e.balanced.nu()
+          << " inputs, " << e.balanced.ny() << " outputs */\n";
+        o << "#define DOBSHAPE_" << e.name << "_NX " << e.balanced.nx() << "\n";
+        o << "#define DOBSHAPE_" << e.name << "_NU " << e.balanced.nu() << "\n";
+        o << "#define DOBSHAPE_" << e.name << "_NY " << e.balanced.ny() << "\n";
+        const std::pair<const char*, const MatrixXd*> mats[] = {
+            {"A", &e.balanced.A}, {"B", &e.balanced.B}, {"C", &e.balanced.C}, {"D", &e.balanced.D}};
+        for (const auto& [n, M] : mats) c_matrix(o, "double", p + "_" + n, *M, false);
+        for (const auto& [n, M] : mats) c_matrix(o, "float", p + "_" + n + "_f", *M, true);
+        o << "\n";
+    }
+    o << "#endif /* DOBSHAPE_EXPORT_H */\n";
+    return o.str();
+}
+
+}  // namespace dobshape::firmware

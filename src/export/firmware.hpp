@@ -1,0 +1,76 @@
+#pragma once
+/// \file firmware.hpp
+/// \brief Export of a design for a sampled-data implementation: the Q-filter (Eq. 10) and
+///        the controller K = W1 K∞ W2, discretized at the spec's sample rate, as second-order
+///        sections and as a balanced state-space realization, in double and float, with the
+///        float coefficient-quantization error bound on the frequency response (sos.hpp).
+///
+/// Mathematics. Each continuous filter F is reduced to a minimal realization; modes faster
+/// than the Nyquist frequency π/Ts are residualized (residualize_fast_modes(): the DC gain is
+/// kept, see discretize.hpp for why Tustin of such a mode rings at z ≈ −1); the rest is mapped
+/// by Tustin s = c (z − 1)/(z + 1) (c = 2/Ts, or prewarped at ω_p): in state space by
+/// c2d_tustin(), and on the roots by tustin_zpk() for the sections. The two routes are
+/// compared on a grid (`sos_vs_ss_rel_error`, an internal consistency check).
+/// The balanced realization is the square-root balanced one of the discrete model
+/// (Gramians from dlyap; Laub–Heath–Paige–Ward 1987) when it is stable and minimal, which
+/// makes the entries of (A, B, C) well scaled for fixed word lengths; otherwise a
+/// power-of-two diagonal balancing (balance()) is used and `balancing` says so.
+///
+/// Usage:
+/// \code
+/// io::DesignRun run = io::run_design(io::load_spec_file("spec.json"));
+/// firmware::Export e = firmware::export_design(run);          // needs sample_rate_hz
+/// report::write_file_atomically("filters.h", firmware::to_c_header(e));
+/// \endcode
+/// Cost: O(n³) per filter plus O(n² · 600) for the quantization grid.
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "export/sos.hpp"
+#include "io/result_json.hpp"
+#include "lti/discretize.hpp"
+
+namespace dobshape::firmware {
+
+/// One exported SISO filter (or a MIMO controller, state space only).
+struct ExportedFilter {
+    std::string name;         ///< C identifier: "Q", "K"
+    std::string description;
+    StateSpace continuous;    ///< minimal continuous realization
+    VectorXcd residualized_poles;  ///< modes above Nyquist removed before Tustin
+    StateSpace discrete;      ///< Tustin of the reduced model (c2d_tustin)
+    bool has_sos = false;     ///< SISO only
+    Zpk zpk;                  ///< discrete zeros/poles/gain
+    Sos sos;
+    StateSpace balanced;      ///< balanced realization of `discrete`
+    std::string balancing;    ///< "square-root balanced" or "diagonal (reason)"
+    VectorXd hankel_singular_values;  ///< discrete HSVs when balanced
+    QuantizationReport quant_sos, quant_ss;  ///< float quantization of the sections / balanced ss
+    double sos_vs_ss_rel_error = 0.0;  ///< max over the grid |H_sos − H_ss| / |H_ss|
+    FrequencyMatch continuous_match;   ///< discrete vs continuous up to 0.1·Nyquist
+};
+
+struct Export {
+    double Ts = 0.0;
+    double prewarp_rad_s = 0.0;
+    std::vector<ExportedFilter> filters;
+};
+
+/// One filter: reduce, residualize above Nyquist, Tustin, sections, balanced form, bounds.
+/// \throws InvalidArgument for a discrete F or bad Ts / prewarp.
+ExportedFilter export_filter(const std::string& name, const std::string& description, const StateSpace& F, double Ts,
+                             double prewarp_rad_s = 0.0);
+
+/// Q (SISO plants) and K of a design at the spec's sample rate.
+/// \throws InvalidArgument if the spec has no sample_rate_hz.
+Export export_design(const io::DesignRun& run, double prewarp_rad_s = 0.0);
+
+/// The export as JSON: per filter {sos_double, sos_float, gain, ss_double, ss_float, bounds...}.
+nlohmann::json to_json(const Export& e);
+
+/// The export as a self-contained C header (C99, static const arrays, double and float).
+std::string to_c_header(const Export& e);
+
+}  // namespace dobshape::firmware

@@ -1,0 +1,83 @@
+#pragma once
+/// \file sos.hpp
+/// \brief SISO models as zeros/poles/gain and as cascades of second-order sections (biquads),
+///        with the first-order coefficient-quantization error bound of single-precision
+///        (float) coefficients on the frequency response.
+///
+/// A biquad is H_k(z) = (b0 + b1 z⁻¹ + b2 z⁻²)/(1 + a1 z⁻¹ + a2 z⁻²); a cascade is
+/// H(z) = g · Π_k H_k(z). Rounding a coefficient c to float changes it by at most u|c|,
+/// u = 2⁻²⁴. To first order in u, on |z| = 1,
+///   |δH_k| ≤ u (|b0| + |b1| + |b2| + |H_k| (|a1| + |a2|)) / |A_k(z)|,
+///   |δH|   ≤ |g| Σ_k |δH_k| Π_{j≠k} |H_j| + u |H|.
+/// For a state-space model (A, B, C, D) with R = (zI − A)⁻¹, v = R B, w = C R:
+///   |δH| ≤ u (|w|·|A|·|v| + |C|·|v| + |w|·|B| + |D|)   (|·| entrywise).
+/// These bounds neglect O(u²) terms; they are the figure of merit that tells whether a
+/// float implementation is faithful (poles close to z = 1 make |A_k(z)| small at low
+/// frequency and the bound large: the classic reason for using sections or balanced forms).
+#include <complex>
+#include <vector>
+
+#include "lti/state_space.hpp"
+#include "lti/transfer_function.hpp"
+
+namespace dobshape::firmware {
+
+/// Zeros, poles and gain of a SISO state-space model (continuous or discrete):
+/// poles = eig(A) and zeros = transmission zeros of the minimal realization (minreal()), gain
+/// from one evaluation at a point j·ω (or e^{jωTs}) chosen far from every root.
+/// \throws InvalidArgument if G is not SISO.
+Zpk siso_zpk(const StateSpace& G);
+
+/// The bilinear map of a continuous zpk: s = c (z − 1)/(z + 1), c = 2/Ts or
+/// ω_p / tan(ω_p Ts/2); roots r ↦ (c + r)/(c − r), n_p − n_z extra zeros at z = −1, gain
+/// k Π(c − z_i)/Π(c − p_i). Same map as c2d_tustin(), on the roots (exact pairing kept).
+/// \throws InvalidArgument for a discrete zpk, Ts ≤ 0 or ω_p ≥ π/Ts.
+Zpk tustin_zpk(const Zpk& G, double Ts, double prewarp_rad_s = 0.0);
+
+struct Biquad {
+    double b0 = 1.0, b1 = 0.0, b2 = 0.0;
+    double a1 = 0.0, a2 = 0.0;  ///< a0 = 1
+};
+
+/// A cascade g · Π H_k at sample time Ts.
+struct Sos {
+    std::vector<Biquad> sections;
+    double gain = 1.0;
+    double Ts = 0.0;
+};
+
+/// Second-order sections of a discrete zpk with as many zeros as poles (after tustin_zpk):
+/// complex pairs form sections, real roots are paired in order; each pole section takes the
+/// zero section nearest to it (poles nearest the unit circle are paired first). Monic
+/// numerators; the gain is kept separate.
+/// \throws InvalidArgument for a continuous zpk or n_z ≠ n_p.
+Sos zpk_to_sos(const Zpk& G);
+
+/// The cascade with every coefficient (and the gain) rounded to float.
+Sos round_to_float(const Sos& s);
+
+/// H(e^{jωTs}) of the cascade, in double arithmetic.
+std::complex<double> evaluate(const Sos& s, double w_rad_s);
+
+/// Worst case over a frequency grid of the first-order bound and of the measured error.
+struct QuantizationReport {
+    double bound_abs = 0.0;     ///< max_ω first-order bound on |H_float − H|
+    double bound_rel = 0.0;     ///< max_ω bound / |H| (over points with H ≠ 0)
+    double measured_abs = 0.0;  ///< max_ω |H_float − H| with float-rounded coefficients
+    double measured_rel = 0.0;
+    double at_rad_s = 0.0;      ///< where bound_rel is largest
+    std::size_t points = 0;
+};
+
+/// Quantization of a cascade on w (rad/s, in (0, π/Ts]).
+QuantizationReport quantization(const Sos& s, const std::vector<double>& w);
+/// Quantization of a discrete SISO state-space model on w.
+QuantizationReport quantization(const StateSpace& Gd, const std::vector<double>& w);
+
+/// The model with A, B, C, D rounded to float (entries as doubles).
+StateSpace round_to_float(const StateSpace& G);
+
+/// Log-spaced grid from the lowest root frequency / 10 (or 1e-3·Nyquist) up to 0.999·Nyquist.
+std::vector<double> nyquist_grid(double Ts, std::size_t n = 600);
+
+}  // namespace dobshape::firmware

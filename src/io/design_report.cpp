@@ -1,0 +1,172 @@
+#include "io/design_report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+
+#include "analysis/freqresp.hpp"
+#include "io/result_json.hpp"
+#include "lti/discretize.hpp"
+#include "lti/interconnect.hpp"
+#include "report/ledger.hpp"
+
+namespace dobshape::io {
+
+namespace {
+
+std::string fmt(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.6g", v);
+    return b;
+}
+
+/// Largest and smallest singular values of G on w.
+void sig(const StateSpace& G, const std::vector<double>& w, std::vector<double>& hi, std::vector<double>& lo) {
+    const Eigen::MatrixXd s = sigma(G, w);
+    hi.resize(w.size());
+    lo.resize(w.size());
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        hi[k] = s(0, static_cast<Index>(k));
+        lo[k] = s(s.rows() - 1, static_cast<Index>(k));
+    }
+}
+
+bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
+
+}  // namespace
+
+void write_design_report(const DesignSpec& spec, const std::string& spec_path, const std::string& out_dir,
+                         std::ostream& progress) {
+    namespace fs = std::filesystem;
+    progress << "dobshape report: designing\n" << std::flush;
+    const DesignRun run = run_design(spec);
+    const nlohmann::json result = to_json(run);
+    std::error_code ec;
+    fs::create_directories(out_dir, ec);
+    if (ec) throw std::runtime_error(out_dir + ": cannot create the output directory: " + ec.message());
+    const std::string d = out_dir + "/";
+    report::write_file_atomically(d + "result.json", result.dump(2) + "\n");
+
+    progress << "dobshape report: frequency responses\n" << std::flush;
+    const StateSpace& G = spec.plant;
+    const StateSpace& K = run.design.K;
+    const StateSpace L = series(K, G);  // G K (K first)
+    const StateSpace S = output_sensitivity(G, K);
+    const StateSpace T = parallel(StateSpace::gain(MatrixXd::Identity(G.ny(), G.ny())), negate(S));
+    const std::vector<double> w = logspace(-1.0, 6.0, 500);
+    std::vector<double> gh, gl, sh, sl, lh, ll, kh, kl, kih, kil, s_h, s_l, th, tl;
+    sig(G, w, gh, gl);
+    sig(run.design.Gs, w, sh, sl);
+    sig(L, w, lh, ll);
+    sig(K, w, kh, kl);
+    sig(run.design.K_inf, w, kih, kil);
+    sig(S, w, s_h, s_l);
+    sig(T, w, th, tl);
+    std::ostringstream ls, cs, ss;
+    ls << "# w[rad/s] sigma_max(G) sigma_min(G) sigma_max(Gs) sigma_min(Gs) sigma_max(GK) sigma_min(GK)\n";
+    cs << "# w[rad/s] sigma_max(K) sigma_min(K) sigma_max(Kinf) sigma_min(Kinf)\n";
+    ss << "# w[rad/s] sigma_max(S) sigma_max(T)   S = (I - G K)^-1, T = I - S\n";
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        ls << w[k] << " " << gh[k] << " " << gl[k] << " " << sh[k] << " " << sl[k] << " " << lh[k] << " " << ll[k] << "\n";
+        cs << w[k] << " " << kh[k] << " " << kl[k] << " " << kih[k] << " " << kil[k] << "\n";
+        ss << w[k] << " " << s_h[k] << " " << th[k] << "\n";
+    }
+    report::write_file_atomically(d + "loop_shapes.dat", ls.str());
+    report::write_file_atomically(d + "controller.dat", cs.str());
+    report::write_file_atomically(d + "sensitivity.dat", ss.str());
+    if (run.Q_min) {
+        const FrequencyResponse fq(*run.Q_min);
+        std::ostringstream q;
+        q << "# w[rad/s] |Q| [dB] phase(Q) [deg]   Eq. (10)\n";
+        for (double wk : w) {
+            const auto v = fq.at(wk)(0, 0);
+            q << wk << " " << 20.0 * std::log10(std::abs(v)) << " " << std::arg(v) * 180.0 / std::numbers::pi << "\n";
+        }
+        report::write_file_atomically(d + "q.dat", q.str());
+    }
+    bool have_step = false;
+    double step_peak = 0.0, step_final = 0.0;
+    if (spec.sample_rate_hz) {
+        progress << "dobshape report: step disturbance response\n" << std::flush;
+        const double Ts = 1.0 / *spec.sample_rate_hz;
+        const StateSpace Sd = c2d_zoh(S, Ts);
+        const Index n = Sd.nx();
+        VectorXd x = VectorXd::Zero(n), u = VectorXd::Zero(G.ny());
+        u(0) = 1.0;  // unit step output disturbance on the first output
+        std::ostringstream st;
+        st << "# t[s] y (unit output step disturbance on output 1 at t = 0, all outputs)\n";
+        const int steps = static_cast<int>(std::min(20000.0, std::ceil(0.1 / Ts)));
+        for (int k = 0; k < steps; ++k) {
+            const VectorXd y = Sd.C * x + Sd.D * u;
+            st << k * Ts;
+            for (Index i = 0; i < y.size(); ++i) st << " " << y(i);
+            st << "\n";
+            step_peak = std::max(step_peak, std::abs(y(0)));
+            step_final = y(0);
+            x = Sd.A * x + Sd.B * u;
+        }
+        report::write_file_atomically(d + "step_disturbance.dat", st.str());
+        have_step = true;
+    }
+
+    std::vector<std::string> figures;
+    if (have_gnuplot()) {
+        progress << "dobshape report: figures (gnuplot)\n" << std::flush;
+        struct Fig {
+            std::string name, script;
+        };
+        std::vector<Fig> figs = {
+            {"loop_shapes", "set logscale xy; set xlabel 'rad/s'; set ylabel 'singular value'; plot d.'loop_shapes.dat' u 1:2 w l t 'G', '' u 1:4 w l t 'G_s = W2 G W1', '' u 1:6 w l t 'G K'"},
+            {"controller", "set logscale xy; set xlabel 'rad/s'; plot d.'controller.dat' u 1:2 w l t 'K', '' u 1:4 w l t 'K_inf'"},
+            {"sensitivity", "set logscale x; set xlabel 'rad/s'; set ylabel 'dB'; plot d.'sensitivity.dat' u 1:(20*log10($2)) w l t 'S', '' u 1:(20*log10($3)) w l t 'T'"},
+        };
+        if (run.Q_min) figs.push_back({"q", "set logscale x; set xlabel 'rad/s'; set ylabel '|Q| dB'; plot d.'q.dat' u 1:2 w l t 'Q (Eq. 10)'"});
+        if (have_step) figs.push_back({"step_disturbance", "set xlabel 's'; set ylabel 'y'; plot d.'step_disturbance.dat' u 1:2 w l t 'y, unit output step disturbance'"});
+        for (const Fig& f : figs) {
+            const std::string png = d + f.name + ".png", tmp = d + "." + f.name + ".png.tmp", gp = d + "." + f.name + ".gp";
+            report::write_file_atomically(gp, "set terminal pngcairo size 800,500\nset output '" + tmp + "'\nset grid\nd = '" + d +
+                                                  "'\n" + f.script + "\n");
+            const std::string cmd = "gnuplot '" + gp + "' >/dev/null 2>&1";
+            const bool ok = std::system(cmd.c_str()) == 0;
+            fs::remove(gp, ec);
+            if (ok) {
+                fs::rename(tmp, png, ec);
+                if (!ec) figures.push_back(f.name + ".png");
+            } else {
+                fs::remove(tmp, ec);
+                progress << "dobshape report: gnuplot failed on " << f.name << " (figure skipped)\n";
+            }
+        }
+    } else {
+        progress << "dobshape report: gnuplot not found, no figures\n";
+    }
+
+    std::ostringstream md;
+    md << "# dobshape design report\n\nSpec: `" << fs::path(spec_path).filename().string() << "`. Positive feedback, u = K y.\n\n"
+       << "| quantity | value |\n|---|---|\n"
+       << "| plant (ny x nu, states) | " << G.ny() << " x " << G.nu() << ", " << G.nx() << " |\n"
+       << "| gamma_min (Eq. 5) | " << fmt(run.design.margin.gamma_min) << " |\n"
+       << "| eps_max = 1/gamma_min | " << fmt(run.design.margin.eps_max) << " |\n"
+       << "| gamma = " << fmt(spec.gamma_factor) << " gamma_min | " << fmt(run.design.gamma) << " |\n"
+       << "| achieved Eq. (4) norm | " << fmt(run.achieved.norm) << " |\n"
+       << "| controller order | " << K.nx() << " |\n"
+       << "| closed-loop largest pole real part | " << fmt(run.closed_loop_abscissa) << " |\n";
+    if (run.Q_min)
+        md << "| Q order (minimal) / relative degree | " << result["q_order"].get<long>() << " / "
+           << result["q_relative_degree"].get<long>() << " |\n"
+           << "| Q DC gain [dB] | " << result["q_dc_gain_db"].dump() << " |\n";
+    if (have_step)
+        md << "| step disturbance: peak abs(y), y after 0.1 s | " << fmt(step_peak) << ", " << fmt(step_final) << " |\n";
+    md << "\nCARE residuals (Eq. 6): X " << fmt(run.design.margin.care_x.rel_residual) << ", Z "
+       << fmt(run.design.margin.care_z.rel_residual) << ".\n\n";
+    for (const std::string& f : figures) md << "![" << f << "](" << f << ")\n\n";
+    md << "Data: result.json, loop_shapes.dat, controller.dat, sensitivity.dat" << (run.Q_min ? ", q.dat" : "")
+       << (have_step ? ", step_disturbance.dat" : "") << ".\n";
+    report::write_file_atomically(d + "report.md", md.str());
+    progress << "dobshape report: wrote " << out_dir << "/report.md\n";
+}
+
+}  // namespace dobshape::io

@@ -1,0 +1,49 @@
+#pragma once
+/// \file result_json.hpp
+/// \brief Runs the loop-shaping design of a spec (steps ③–⑤, Eq. 14) and writes the result
+///        as JSON: margins (Eq. 5), the achieved Eq. (4) norm, K∞, K = W1 K∞ W2, the CARE
+///        diagnostics, and for SISO plants the Q-filter of Eq. (10).
+///
+/// Result fields (all numbers computed, positive feedback u = K y):
+///   plant {nu, ny, nx}, gamma_factor, gamma_min, eps_max, gamma,
+///   achieved_norm (‖[K∞; I](I − G_s K∞)⁻¹ M̃⁻¹‖∞, Eq. 4, with achieved_norm_peak_rad_s),
+///   closed_loop_stable, closed_loop_abscissa, controller {A,B,C,D}, shaped_controller {A,B,C,D},
+///   care {x, z}: {rel_residual, rcond_u11, symmetry_error, min_abs_real_eig, newton_iterations,
+///   closed_loop_abscissa}, and for SISO: Q {tf {num, den}, zpk {z, p, k}, ss {A,B,C,D}},
+///   q_dc_gain_db, q_order (minimal), q_realization_order (of q_filter()), q_relative_degree.
+#include <optional>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/hinf_norm.hpp"
+#include "io/spec.hpp"
+#include "lti/transfer_function.hpp"
+#include "synthesis/loop_shaping.hpp"
+
+namespace dobshape::io {
+
+/// Everything `dobshape design` computes.
+struct DesignRun {
+    DesignSpec spec;
+    LoopShapingDesign design;
+    HinfNormResult achieved;           ///< H∞ norm of Eq. (4) for (G_s, K∞)
+    double closed_loop_abscissa = 0.0; ///< max Re of the poles of (I − G K)⁻¹
+    std::optional<StateSpace> Q;       ///< q_filter(G, K) (Eq. 10), SISO only
+    std::optional<StateSpace> Q_min;   ///< its minimal realization
+    std::optional<Zpk> Q_zpk;          ///< zeros/poles/gain of Q
+};
+
+/// ncfsyn() with the spec's weights and γ factor, the Eq. (4) norm and, for a SISO plant,
+/// Q = q_filter(G, K) (Eq. 10).
+/// \throws InvalidArgument (a weight that is unstable, non-minimum-phase or not minimal,
+///         bad dimensions) or NumericalFailure (no stabilizing Riccati solution, an H∞ norm
+///         that does not converge, an unstable closed loop).
+DesignRun run_design(const DesignSpec& spec);
+
+/// The JSON result (see the file comment).
+nlohmann::json to_json(const DesignRun& run);
+
+/// A zpk as {"z": [[re, im], ...], "p": [...], "k": k}.
+nlohmann::json zpk_to_json(const Zpk& z);
+
+}  // namespace dobshape::io
