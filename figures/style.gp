@@ -3,8 +3,11 @@
 # and starts with `load 'figures/style.gp'` (Make runs gnuplot from the repository root).
 # The terminal follows the extension of OUT_FILE: .png -> pngcairo, .pdf -> pdfcairo.
 # Do not `reset` after loading this file.
-data_dir = ARG1
-out_file = ARG2
+# gnuplot 5.4 clears ARG1/ARG2 inside a `load`ed file, so a figure script sets
+#     data_dir = ARG1; out_file = ARG2
+# before its `load 'figures/style.gp'`; the lines below only fill them in when it did not.
+if (!exists("data_dir")) data_dir = ARG1
+if (!exists("out_file")) out_file = ARG2
 if (strlen(out_file) > 4 && out_file[strlen(out_file)-3:] eq ".pdf") {
     set terminal pdfcairo enhanced color font "Sans,9" size 5in,3.4in linewidth 1.5
 } else {

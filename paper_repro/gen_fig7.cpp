@@ -1,0 +1,197 @@
+// gen_fig7: Fig. 7 (Sec. 4): one-track (100 nm) step with the Fig. 6 output disturbance at
+// 40 kHz, without DOB and with the DOB in both readings of Fig. 3 (dob.hpp), plus the
+// controller-discretization study (why the fast modes are residualized before Tustin) and the
+// continuous-time cross-check.
+//
+// Data: fig7a.dat (responses, 0–10 s), fig7b.dat (steady-state errors), fig7_discretization.json.
+// Ledger rows: track_err_nodob_nm (calibrated: not a test), track_err_dob_nm (the test, reading
+// (b)), track_err_dob_inner_nm (reading (a)), sample_rate_hz, and invariants (discrete closed
+// loops stable, sampled-data vs continuous agreement).
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "analysis/freqresp.hpp"
+#include "generator.hpp"
+#include "synthesis/dob.hpp"
+#include "time_study.hpp"
+
+using namespace dobshape;
+using namespace dobshape::paper;
+using report::Comparison;
+
+namespace {
+
+std::string f(double v, int digits = 3) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*f", digits, v);
+    return b;
+}
+std::string g(double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.3g", v);
+    return b;
+}
+
+double max_abs_eig(const StateSpace& s) { return s.poles().cwiseAbs().maxCoeff(); }
+
+/// max over ω in [1, 0.5 π/Ts] rad/s of |S_d(e^{jωTs}) − S_c(jω)| / |S_c(jω)|, S = d → y.
+double sensitivity_mismatch(const StateSpace& cl_d, const StateSpace& cl_c) {
+    const std::vector<double> w = logspace(0.0, std::log10(0.5 * M_PI / sample_time()), 400);
+    auto pick = [](const StateSpace& cl) {  // input d (1), output y (0)
+        return StateSpace(cl.A, cl.B.col(1), cl.C.row(0), cl.D.block(0, 1, 1, 1), cl.Ts);
+    };
+    const auto hd = freqresp(pick(cl_d), w), hc = freqresp(pick(cl_c), w);
+    double m = 0.0;
+    for (std::size_t i = 0; i < w.size(); ++i) m = std::max(m, std::abs(hd[i](0, 0) - hc[i](0, 0)) / std::abs(hc[i](0, 0)));
+    return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    return run_generator(argc, argv, "gen_fig7", [](GeneratorContext& ctx) {
+        const std::vector<LoopCase> cases{LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical};
+        const double t_ss = settling_time(cases, kSteadyBand, 2.0);
+        const double fc = calibrate_corner(kNoDobClaim, t_ss);
+        LowFrequencyDisturbance gen(disturbance_spec(fc));
+        const std::vector<double> d = gen.generate();
+        Scenario sc;
+        sc.disturbance = &d;
+        sc.steps = gen.samples();
+
+        // --- 1. how the controller is brought to 40 kHz ------------------------------------
+        nlohmann::json disc;
+        std::printf("controller discretization (Ts = 1/40 kHz):\n");
+        std::printf("%-16s %-20s %8s %16s %14s %14s\n", "case", "method", "order", "max|eig| loop", "S mismatch",
+                    "err (nm)");
+        for (LoopCase c : cases) {
+            const StateSpace cl_c = dob_closed_loop(case_study().Gx, continuous_controller(c));
+            for (auto m : {ControllerDiscretization::ResidualizeTustin, ControllerDiscretization::Tustin,
+                           ControllerDiscretization::Zoh}) {
+                const DiscreteController dc = discrete_controller(c, m);
+                const SampledDataLoop loop(case_study().Gx, dc.K);
+                const StateSpace cl_d = loop.closed_loop();
+                const double rho = max_abs_eig(cl_d);
+                const double mis = sensitivity_mismatch(cl_d, cl_c);
+                const double err = rho < 1.0 ? max_tracking_error(simulate_case(loop, sc), t_ss)
+                                             : std::numeric_limits<double>::quiet_NaN();
+                // the controller pole closest to z = -1 (Tustin's image of the fast modes)
+                const VectorXcd pk = dc.K.poles();
+                double near_minus1 = 2.0;
+                for (Index i = 0; i < pk.size(); ++i) near_minus1 = std::min(near_minus1, std::abs(pk[i] + 1.0));
+                std::vector<double> removed;
+                for (Index i = 0; i < dc.residualized_poles.size(); ++i) removed.push_back(dc.residualized_poles[i].real());
+                disc[to_string(c)][to_string(m)] = {{"controller_order", dc.K.nx()},
+                                                    {"closed_loop_max_abs_eig", rho},
+                                                    {"sensitivity_rel_mismatch", mis},
+                                                    {"controller_pole_distance_to_minus1", near_minus1},
+                                                    {"residualized_poles_real", removed},
+                                                    {"steady_error_nm", err * 1e9}};
+                std::printf("%-16s %-20s %8ld %16.9f %14.3g %14.4f\n", to_string(c).c_str(), to_string(m).c_str(),
+                            static_cast<long>(dc.K.nx()), rho, mis, err * 1e9);
+            }
+        }
+        ctx.write_data("fig7_discretization.json", disc.dump(2) + "\n");
+
+        // --- 2. the Fig. 7 runs (default discretization) and the continuous cross-check ----
+        std::vector<SimulationRecord> sd, ct;
+        std::vector<double> err, err_ct, agree, agree_tol, rho;
+        for (LoopCase c : cases) {
+            const SampledDataLoop loop = sampled_loop(c);
+            rho.push_back(max_abs_eig(loop.closed_loop()));
+            sd.push_back(simulate_case(loop, sc));
+            ct.push_back(simulate_case_continuous(c, sc));
+            err.push_back(max_tracking_error(sd.back(), t_ss));
+            err_ct.push_back(max_tracking_error(ct.back(), t_ss));
+            // agreement over the whole run, and the first-order bound on the sampling effect:
+            // a controller that acts half a sample late shifts y by about half its per-sample
+            // change; the loop's sensitivity amplifies it by at most its peak (the 6 dB = 2
+            // specification of Sec. 4), so |y_sd − y_ct| <= 2 · max_k |y_ct[k+1] − y_ct[k]|.
+            double a = 0.0, dy = 0.0;
+            for (Index j = 0; j < sd.back().kept(); ++j) a = std::max(a, std::abs(sd.back().y(0, j) - ct.back().y(0, j)));
+            for (Index j = 0; j + 1 < ct.back().kept(); ++j)
+                dy = std::max(dy, std::abs(ct.back().y(0, j + 1) - ct.back().y(0, j)));
+            agree.push_back(a);
+            agree_tol.push_back(2.0 * dy);
+        }
+        std::printf("steady state from t = %.4f s, corner %.4f Hz\n", t_ss, fc);
+        for (std::size_t i = 0; i < cases.size(); ++i)
+            std::printf("%-16s max|eig| %.9f  err %.4f nm (continuous loop %.4f nm)  |y_sd - y_ct| %.3g nm (bound %.3g)\n",
+                        to_string(cases[i]).c_str(), rho[i], err[i] * 1e9, err_ct[i] * 1e9, agree[i] * 1e9,
+                        agree_tol[i] * 1e9);
+
+        // fig7a: full rate for the first 50 ms (the step), every 100th sample after
+        std::string a = "# Fig. 7(a): one-track step (100 nm) with the Fig. 6 disturbance (corner " + f(fc, 4) +
+                        " Hz), 40 kHz sampled-data loops\n# t_s r_nm y_nodob_nm y_dob_inner_nm y_dob_classical_nm d_nm\n";
+        for (Index k = 0; k < sc.steps; k += (k < 2000 ? 1 : 100)) {
+            char line[200];
+            std::snprintf(line, sizeof line, "%.6f %.4f %.6f %.6f %.6f %.6f\n", sd[0].t[static_cast<std::size_t>(k)],
+                          sd[0].r(0, k) * 1e9, sd[0].y(0, k) * 1e9, sd[1].y(0, k) * 1e9, sd[2].y(0, k) * 1e9,
+                          sd[0].d(0, k) * 1e9);
+            a += line;
+        }
+        ctx.write_data("fig7a.dat", a);
+        std::string b = "# Fig. 7(b): steady-state error y - r for t >= " + f(t_ss, 4) +
+                        " s (every 20th sample)\n# t_s e_nodob_nm e_dob_inner_nm e_dob_classical_nm "
+                        "e_nodob_continuous_nm e_dob_classical_continuous_nm\n";
+        for (Index k = 0; k < sc.steps; k += 20) {
+            if (sd[0].t[static_cast<std::size_t>(k)] < t_ss) continue;
+            auto e = [&](const SimulationRecord& r) { return (r.y(0, k) - r.r(0, k)) * 1e9; };
+            char line[200];
+            std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f %.6f\n", sd[0].t[static_cast<std::size_t>(k)],
+                          e(sd[0]), e(sd[1]), e(sd[2]), e(ct[0]), e(ct[2]));
+            b += line;
+        }
+        ctx.write_data("fig7b.dat", b);
+        ctx.write_data("fig7_summary.json",
+                       nlohmann::json{{"corner_hz", fc},
+                                      {"steady_state_from_s", t_ss},
+                                      {"err_nm", {{"no_dob", err[0] * 1e9}, {"dob_inner_loop", err[1] * 1e9}, {"dob_classical", err[2] * 1e9}}},
+                                      {"err_continuous_nm",
+                                       {{"no_dob", err_ct[0] * 1e9}, {"dob_inner_loop", err_ct[1] * 1e9}, {"dob_classical", err_ct[2] * 1e9}}}}
+                               .dump(2) +
+                           "\n");
+
+        // --- 3. ledger -------------------------------------------------------------------------
+        const double Ts = sampled_loop(LoopCase::Classical).sample_time();
+        ctx.claims.add({"sample_rate_hz", "Sec. 4", "sample rate of the discrete controllers and the ZOH plant (an input)",
+                        "Hz", kSampleRateHz, 1.0 / Ts, kSampleRateHz * 4 * std::numeric_limits<double>::epsilon(),
+                        "1/(1/40000) in floating point: a few ulps", Comparison::Within, "paper", "reproduced",
+                        "an input: Ts = 1/40 kHz for c2d of the plant (ZOH) and the controllers (residualize, Tustin)"});
+        const std::string window = "max|y - r| for t >= " + f(t_ss, 4) +
+                                   " s (after the disturbance-free step error stays below 0.1 nm), 10 s run, 40 kHz";
+        ctx.claims.add({"track_err_nodob_nm", "Sec. 4, Fig. 7", "steady-state tracking error without DOB", "nm",
+                        kNoDobClaim * 1e9, err[0] * 1e9, 0.5, "13 nm printed to the nanometre: half a unit",
+                        Comparison::Within, "paper", "reproduced",
+                        "CALIBRATED, not a test: the disturbance spectrum is not given, so its corner f_c = " + f(fc, 4) +
+                            " Hz was chosen (bisection) so that this error equals 13 nm; " + window +
+                            ". Continuous-time loop on the same disturbance: " + f(err_ct[0] * 1e9) + " nm"});
+        const bool dob_ok_b = err[2] <= kDobClaim, dob_ok_a = err[1] <= kDobClaim;
+        ctx.claims.add({"track_err_dob_nm", "Sec. 4, Fig. 7", "steady-state tracking error with DOB, reading (b) of Fig. 3",
+                        "nm", kDobClaim * 1e9, err[2] * 1e9, 0.0, "a strict bound stated in the text (less than 1 nm)",
+                        Comparison::AtMost, "paper", dob_ok_b ? "reproduced" : "not reproduced",
+                        "the test: same disturbance as the calibrated no-DOB row; classical DOB (Fig. 1(b) structure) " +
+                            f(err[2] * 1e9) + " nm, " + window + ". Continuous loop " + f(err_ct[2] * 1e9) +
+                            " nm; reading (a) " + f(err[1] * 1e9) + " nm"});
+        ctx.claims.add({"track_err_dob_inner_nm", "Sec. 4, Fig. 7",
+                        "steady-state tracking error with DOB, reading (a) of Fig. 3 (inner loop)", "nm", kDobClaim * 1e9,
+                        err[1] * 1e9, 0.0, "a strict bound stated in the text (less than 1 nm)", Comparison::AtMost, "paper",
+                        dob_ok_a ? "reproduced" : "not reproduced",
+                        "reading (a): " + f(err[1] * 1e9) + " nm on the calibrated disturbance; continuous loop " +
+                            f(err_ct[1] * 1e9) + " nm"});
+        for (std::size_t i = 0; i < cases.size(); ++i) {
+            ctx.claims.add({"sd_loop_stable_" + to_string(cases[i]), "Sec. 4",
+                            "max |eig| of the 40 kHz closed loop (ZOH plant, residualized+Tustin controller)", "", 1.0,
+                            rho[i], 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "reproduced",
+                            "max |eig| = " + f(rho[i], 9)});
+            ctx.claims.add({"sd_vs_ct_" + to_string(cases[i]), "Sec. 4",
+                            "max |y_sampled - y_continuous| over the 10 s run (same r, d held per sample)", "nm", 0.0,
+                            agree[i] * 1e9, agree_tol[i] * 1e9,
+                            "first-order sampling effect: half a sample of lag times the sensitivity peak (<= 2, the 6 dB "
+                            "spec of Sec. 4) = 2 max_k|y[k+1]-y[k]| of the continuous run",
+                            Comparison::Within, "invariant", "reproduced",
+                            "agreement " + g(agree[i] * 1e9) + " nm vs bound " + g(agree_tol[i] * 1e9) + " nm"});
+        }
+    });
+}

@@ -1,0 +1,160 @@
+#include "time_study.hpp"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "design.hpp"
+#include "lti/discretize.hpp"
+#include "synthesis/dob.hpp"
+
+namespace dobshape::paper {
+
+std::string to_string(LoopCase c) {
+    switch (c) {
+        case LoopCase::NoDob: return "no_dob";
+        case LoopCase::InnerLoop: return "dob_inner_loop";
+        case LoopCase::Classical: return "dob_classical";
+    }
+    return "?";
+}
+
+std::string to_string(ControllerDiscretization m) {
+    switch (m) {
+        case ControllerDiscretization::ResidualizeTustin: return "residualize_tustin";
+        case ControllerDiscretization::Tustin: return "tustin";
+        case ControllerDiscretization::Zoh: return "zoh";
+    }
+    return "?";
+}
+
+double sample_time() { return 1.0 / kSampleRateHz; }
+
+const StateSpace& continuous_controller(LoopCase c) {
+    static std::mutex mu;
+    static std::map<LoopCase, StateSpace> cache;
+    const std::lock_guard<std::mutex> lock(mu);
+    auto it = cache.find(c);
+    if (it != cache.end()) return it->second;
+    const CaseStudy& cs = case_study();
+    const PaperDesign& pd = paper_design();
+    StateSpace K;
+    switch (c) {
+        case LoopCase::NoDob: K = dob_controller(cs.Gx, pd.x.K, nullptr, Fig3Reading::InnerLoop); break;
+        case LoopCase::InnerLoop: K = dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::InnerLoop); break;
+        case LoopCase::Classical: K = dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical); break;
+    }
+    return cache.emplace(c, K).first->second;
+}
+
+DiscreteController discrete_controller(LoopCase c, ControllerDiscretization m) {
+    const StateSpace& K = continuous_controller(c);
+    const double Ts = sample_time();
+    DiscreteController d;
+    switch (m) {
+        case ControllerDiscretization::ResidualizeTustin: {
+            const ResidualizationResult r = residualize_fast_modes(K, M_PI / Ts);
+            d.K = c2d_tustin(r.sys, Ts);
+            d.residualized_poles = r.removed_poles;
+            break;
+        }
+        case ControllerDiscretization::Tustin: d.K = c2d_tustin(K, Ts); break;
+        case ControllerDiscretization::Zoh: d.K = c2d_zoh(K, Ts); break;
+    }
+    return d;
+}
+
+SampledDataLoop sampled_loop(LoopCase c, ControllerDiscretization m) {
+    return SampledDataLoop(case_study().Gx, discrete_controller(c, m).K);
+}
+
+ExogenousInputs scenario_inputs(const Scenario& s) {
+    const double track = s.track;
+    const std::vector<double>* dist = s.disturbance;
+    if (dist != nullptr && static_cast<Index>(dist->size()) < s.steps)
+        throw InvalidArgument("scenario_inputs: the disturbance is shorter than the scenario");
+    return [track, dist](Index k, Eigen::Ref<VectorXd> r, Eigen::Ref<VectorXd> d) {
+        r(0) = track;
+        d(0) = dist != nullptr ? (*dist)[static_cast<std::size_t>(k)] : 0.0;
+    };
+}
+
+SimulationRecord simulate_case(const SampledDataLoop& loop, const Scenario& s, Index decimation) {
+    return loop.simulate(s.steps, scenario_inputs(s), decimation);
+}
+
+SimulationRecord simulate_case_continuous(LoopCase c, const Scenario& s, Index decimation) {
+    const StateSpace cl = dob_closed_loop(case_study().Gx, continuous_controller(c));
+    return simulate_continuous_loop(cl, 1, sample_time(), s.steps, scenario_inputs(s), decimation);
+}
+
+double max_tracking_error(const SimulationRecord& rec, double t_from) {
+    double e = 0.0;
+    for (Index j = 0; j < rec.kept(); ++j)
+        if (rec.t[static_cast<std::size_t>(j)] >= t_from) e = std::max(e, std::abs(rec.y(0, j) - rec.r(0, j)));
+    return e;
+}
+
+double settling_time(const std::vector<LoopCase>& cases, double band, double horizon_s) {
+    Scenario s;
+    s.steps = static_cast<Index>(std::llround(horizon_s / sample_time()));
+    double t_settle = 0.0;
+    for (LoopCase c : cases) {
+        const SimulationRecord rec = simulate_case(sampled_loop(c), s);
+        for (Index j = rec.kept() - 1; j >= 0; --j)
+            if (std::abs(rec.y(0, j) - rec.r(0, j)) > band) {
+                if (j == rec.kept() - 1) throw NumericalFailure("settling_time: the step error never enters the band");
+                t_settle = std::max(t_settle, rec.t[static_cast<std::size_t>(j + 1)]);
+                break;
+            }
+    }
+    return t_settle;
+}
+
+DisturbanceSpec disturbance_spec(double corner_hz, std::uint64_t seed) {
+    DisturbanceSpec spec;
+    spec.corner_hz = corner_hz;
+    spec.seed = seed;
+    spec.sample_time = sample_time();
+    spec.max_abs = 50e-9;    // Sec. 4: "a maximum of 50nm"
+    spec.duration_s = 10.0;  // Sec. 4: "during 10 seconds"
+    return spec;
+}
+
+double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t seed) {
+    static const SampledDataLoop loop = sampled_loop(LoopCase::NoDob);
+    LowFrequencyDisturbance gen(disturbance_spec(corner_hz, seed));
+    const std::vector<double> d = gen.generate();
+    Scenario s;
+    s.disturbance = &d;
+    s.steps = gen.samples();
+    return max_tracking_error(simulate_case(loop, s), t_from);
+}
+
+double calibrate_corner(double target, double t_from, double f_lo, double f_hi) {
+    constexpr int scan = 24;
+    double a = std::log(f_lo), ea = nodob_error_for_corner(f_lo, t_from) - target;
+    for (int i = 1; i <= scan; ++i) {
+        double b = std::log(f_lo) + (std::log(f_hi) - std::log(f_lo)) * i / scan;
+        const double eb = nodob_error_for_corner(std::exp(b), t_from) - target;
+        if ((ea <= 0.0) != (eb <= 0.0)) {
+            // bisection in log f: 30 halvings of a log-interval < 0.5 leave < 1e-9 relative
+            for (int it = 0; it < 30; ++it) {
+                const double mid = 0.5 * (a + b);
+                const double em = nodob_error_for_corner(std::exp(mid), t_from) - target;
+                if ((em <= 0.0) == (ea <= 0.0)) {
+                    a = mid;
+                    ea = em;
+                } else {
+                    b = mid;
+                }
+            }
+            return std::exp(0.5 * (a + b));
+        }
+        a = b;
+        ea = eb;
+    }
+    throw NumericalFailure("calibrate_corner: no corner in the scanned range gives the target error");
+}
+
+}  // namespace dobshape::paper
