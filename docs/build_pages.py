@@ -12,6 +12,7 @@ Placeholders, each alone on a line:
                          or a visible "missing figure" marker that `make docs-check` rejects
 
 usage: build_pages.py --pages docs/pages --ledger build/ledger.json --figures build/figures --out DIR
+Also writes DIR/summary.md.txt: the summary as a Markdown table, for the README.
 """
 import argparse
 import html
@@ -89,6 +90,24 @@ def summary(claims):
     return head + rows_table(paper, full=False)
 
 
+def summary_md(claims):
+    """The summary as a Markdown table (for the README): the paper's claims from the printed data."""
+    hyp = ("forensics_", "recon_")
+    rows = [c for c in claims if c.get("kind") == "paper" and not c["id"].startswith(hyp)]
+    out = ["| id | source | quantity | paper | ours | verdict |", "|---|---|---|---|---|---|"]
+    for c in rows:
+        q = c.get("quantity", "").replace("|", "\\|")
+        unit = (" [" + c["unit"] + "]") if c.get("unit") else ""
+        out.append("| `%s` | %s | %s%s | %s | %s | %s |" % (c["id"], c.get("source", "").replace("|", "\\|"), q, unit,
+                                                        fmt(c.get("paper")), fmt(c.get("reproduced")),
+                                                        c.get("verdict") or verdict(c)))
+    n_rep = sum(1 for c in rows if (c.get("verdict") or verdict(c)) == "reproduced")
+    out.append("")
+    out.append("%d claims computed from the printed data: %d reproduced, %d not reproduced "
+               "(generated from build/ledger.json by docs/build_pages.py)." % (len(rows), n_rep, len(rows) - n_rep))
+    return "\n".join(out) + "\n"
+
+
 def figures(name, figdir):
     pat = re.compile(r"^" + re.escape(name) + r"([^0-9].*)?\.png$")
     files = sorted(f for f in (os.listdir(figdir) if os.path.isdir(figdir) else []) if pat.match(f))
@@ -116,6 +135,8 @@ def main():
         print("build_pages: cannot read the ledger %s: %s (run make check first)" % (a.ledger, e), file=sys.stderr)
         return 2
     os.makedirs(a.out, exist_ok=True)
+    with open(os.path.join(a.out, "summary.md.txt"), "w") as fh:
+        fh.write(summary_md(claims))
     for name in sorted(os.listdir(a.pages)):
         if not name.endswith(".md"):
             continue
