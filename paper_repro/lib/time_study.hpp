@@ -10,7 +10,14 @@
 /// Nyquist frequency, where a 40 kHz controller cannot represent it anyway), then Tustin.
 /// Plain Tustin puts that pole at z ≈ −0.987 (a ringing mode near Nyquist); plain ZOH puts it
 /// at z ≈ 0 but delays that path by a sample. gen_fig7 reports all three (discrete closed-loop
-/// eigenvalues, sensitivity mismatch against the continuous loop) so the effect is visible.
+/// eigenvalues, sensitivity mismatch against the continuous loop, fig7_discretization.json).
+/// Measured on the paper's loops: residualize+Tustin and plain Tustin give the same closed-loop
+/// spectral radius and the same sensitivity mismatch (≈ 0.8–1.2 % up to half Nyquist) — the
+/// fast modes hardly enter the loop — but plain Tustin leaves two controller poles 0.013 from
+/// z = −1 (alternating-sign ringing, and two useless states); ZOH doubles the mismatch
+/// (≈ 1.6–2.5 %, the hold's half-sample delay) and moves the steady-state errors by < 0.03 nm.
+/// So residualization is chosen because it is free and removes the near-Nyquist poles, not
+/// because the loop would otherwise fail.
 #include <string>
 #include <vector>
 
