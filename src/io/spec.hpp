@@ -36,7 +36,7 @@
 
 namespace dobshape::io {
 
-/// A parsed <system>: its realization and, for SISO inputs, whether it was given as a
+/// A parsed `<system>`: its realization and, for SISO inputs, whether it was given as a
 /// transfer function / zpk (kept for the report only).
 struct SystemSpec {
     StateSpace ss;
@@ -54,7 +54,7 @@ struct DesignSpec {
     bool is_siso() const { return plant.nu() == 1 && plant.ny() == 1; }
 };
 
-/// Parses one <system> at field path `path` (used as the prefix of every message).
+/// Parses one `<system>` at field path `path` (used as the prefix of every message).
 /// \throws InvalidArgument naming the field.
 SystemSpec parse_system(const nlohmann::json& j, const std::string& path);
 
