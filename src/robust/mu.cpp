@@ -151,6 +151,9 @@ struct ScalingProblem {
         const MatrixXcd Linv = L.triangularView<Eigen::Lower>().solve(MatrixXcd::Identity(n, n));
         MatrixXcd H = Linv * A * Linv.adjoint();
         H = 0.5 * (H + H.adjoint()).eval();
+        lam_max = std::numeric_limits<double>::infinity();
+        // a trial step of the line search may overflow exp(): reject it (the step is halved)
+        if (!H.allFinite()) return lam_max;
         Eigen::SelfAdjointEigenSolver<MatrixXcd> es(H);
         if (es.info() != Eigen::Success) throw NumericalFailure("mu upper bound: Hermitian eigensolver failed");
         const VectorXd& lam = es.eigenvalues();
@@ -199,6 +202,16 @@ struct ScalingProblem {
     }
 };
 
+/// A bound on the rounding error of λ_max(L⁻¹(MᴴDM + j(GM − MᴴG))L⁻ᴴ), D = LLᴴ: the Hermitian
+/// eigenproblem is backward stable, the forming of H costs ~ n eps ‖L⁻¹‖² (‖M‖²‖D‖ + 2‖G‖‖M‖).
+/// Added to λ_max so a certificate stays valid when D is ill conditioned (tiny real μ).
+double pencil_rounding(const MatrixXcd& M, const MatrixXcd& L, const MatrixXcd& G) {
+    const Index n = M.rows();
+    const MatrixXcd Linv = L.triangularView<Eigen::Lower>().solve(MatrixXcd::Identity(n, n));
+    const double li = Linv.norm(), mn = M.norm(), dn = (L * L.adjoint()).norm();
+    return 4.0 * static_cast<double>(n) * kEps * li * li * (mn * mn * dn + 2.0 * G.norm() * mn);
+}
+
 /// Osborne balancing start: diagonal D on the finest groups the structure allows.
 VectorXd osborne_start(const ScalingProblem& P) {
     // groups: each element of a scalar block, each full block as one group
@@ -243,8 +256,10 @@ double minimize_scalings(const ScalingProblem& P, VectorXd& th, const MuOptions&
     P.eval(th, 1.0, nullptr, best_lam);
     VectorXd best = th;
     const Index np = P.nparam;
-    for (double tau : {3e-2, 3e-3, 3e-4, 3e-5, 3e-6}) {
+    // temperatures relative to the current λ_max: real μ can lie decades below σ̄(M) (= 1 here)
+    for (double rel : {0.3, 0.1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5}) {
         if (best_lam <= stop_lam) break;
+        const double tau = rel * std::max(std::abs(best_lam), 1e-14);
         th = best;
         VectorXd g(np), gn(np);
         double lam;
@@ -323,11 +338,20 @@ MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g,
     const double lk = lower_known / sc;
     const double stop = lower_known > 0.0 ? lk * lk * (1.0 + o.gap_tol) * (1.0 + o.gap_tol) : -1e300;
     int iters = 0;
-    const double lam = minimize_scalings(P, th, o, stop, iters);
+    double lam = minimize_scalings(P, th, o, stop, iters);
+    // restarts (fresh BFGS metric, temperatures relative to the new λ_max) while they pay off
+    for (int rs = 0; rs < 3 && lam > stop; ++rs) {
+        const double before = lam;
+        lam = minimize_scalings(P, th, o, stop, iters);
+        if (!(lam < before - 1e-3 * std::abs(before))) break;
+    }
     MatrixXcd L, G;
     P.unpack(th, L, G);
-    r.D = L * L.adjoint();
-    r.G = sc * G;
+    lam += pencil_rounding(Mn, L, G);
+    // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
+    const double dmax = (L * L.adjoint()).diagonal().real().maxCoeff();
+    r.D = L * L.adjoint() / dmax;
+    r.G = sc * G / dmax;
     r.bound = sc * std::sqrt(std::max(lam, 0.0));
     r.lmi_max_eig = sc * sc * (lam - std::max(lam, 0.0));
     r.iterations = iters;
@@ -381,7 +405,8 @@ double mu_upper_from_certificate(const MatrixXcd& M, const BlockStructure& s, co
     MatrixXcd H = Linv * A * Linv.adjoint();
     H = 0.5 * (H + H.adjoint()).eval();
     const double lam = Eigen::SelfAdjointEigenSolver<MatrixXcd>(H, Eigen::EigenvaluesOnly).eigenvalues()(n - 1);
-    return std::sqrt(std::max(lam, 0.0));
+    const MatrixXcd L = llt.matrixL();
+    return std::sqrt(std::max(lam + pencil_rounding(M, L, G), 0.0));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -650,10 +675,20 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
         MuUpperBound cand;
         if (prev) {
             // the better of the previous frequency's mixed certificate and this complex one
-            const double a = mu_upper_from_certificate(Mw, s, prev->upper.D, prev->upper.G);
-            if (a < b.upper_complex.bound) warm = &prev->upper;
+            try {
+                const double a = mu_upper_from_certificate(Mw, s, prev->upper.D, prev->upper.G);
+                if (a < b.upper_complex.bound) warm = &prev->upper;
+            } catch (const InvalidArgument&) {
+                // D numerically singular in double precision: start from the complex bound instead
+            }
         }
         b.upper = mu_upper_mixed(Mw, s, o, warm, b.lower.bound);
+        if (warm != &b.upper_complex && b.upper.bound > (1.0 + 1e-2) * b.lower.bound) {
+            // a warm start can sit in a nearly singular D (the minimizer drifts between
+            // frequencies); retry from this frequency's complex D and keep the better certificate
+            MuUpperBound alt = mu_upper_mixed(Mw, s, o, &b.upper_complex, b.lower.bound);
+            if (alt.bound < b.upper.bound) b.upper = std::move(alt);
+        }
         r.bounds.push_back(std::move(b));
         prev = &r.bounds.back();
     }

@@ -12,7 +12,7 @@
 ///    The smallest such β² is λ_max of the pencil (MᴴDM + j(GM − MᴴG), D), minimized over
 ///    (D, G) (a quasiconvex generalized-eigenvalue problem). Here D = LLᴴ (block Cholesky,
 ///    positive diagonal through exp), G Hermitian, and the maximum eigenvalue is smoothed by a
-///    log-sum-exp at decreasing temperatures and minimized by BFGS with analytic gradients
+///    log-sum-exp at temperatures decreasing relative to the current λ_max and minimized by BFGS with analytic gradients
 ///    (dλ = vᴴ(dA − λ dD)v, vᴴDv = 1). No LMI solver: any (D, G) gives a valid bound, the
 ///    optimization only decides how tight it is; the returned certificate is re-evaluated
 ///    exactly. With G = 0 and every block treated as complex the same routine gives the

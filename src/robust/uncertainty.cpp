@@ -58,7 +58,7 @@ UncertainPlant second_order_parametric_lft(const SecondOrderUncertainty& u) {
 StateSpace second_order_perturbed(const SecondOrderUncertainty& u, double delta1, double delta2) {
     check_params(u);
     const double wn = u.wn * (1.0 + u.wn_rel * delta1), ze = u.zeta * (1.0 + u.zeta_rel * delta2);
-    if (!(wn > 0.0) || !(ze > 0.0)) throw InvalidArgument("second_order_perturbed: perturbed wn and zeta must be > 0");
+    if (!std::isfinite(delta1) || !std::isfinite(delta2)) throw InvalidArgument("second_order_perturbed: delta must be finite");
     MatrixXd A(2, 2), B(2, 1), C(1, 2), D = MatrixXd::Zero(1, 1);
     A << 0.0, 1.0, -wn * wn, -2.0 * ze * wn;
     B << 0.0, wn * wn;

@@ -53,7 +53,10 @@ UncertainPlant second_order_parametric_lft(const SecondOrderUncertainty& u);
 
 /// The perturbed plant written directly, G(s) with ωn0(1 + a δ1), ζ0(1 + b δ2), in the
 /// companion form (x1 = y/k): an independent route for checking the LFT.
-/// \throws InvalidArgument if the perturbed ωn or ζ is not positive.
+/// Valid for every real δ: the coefficients ωn², 2ζωn are polynomials in δ, and the LFT is
+/// the same polynomial identity, so a ray search may leave the physical box (ωn ≤ 0 or
+/// ζ ≤ 0 beyond |δ1| = 1/a, |δ2| = 1/b) when the margin is that large.
+/// \throws InvalidArgument if δ is not finite.
 StateSpace second_order_perturbed(const SecondOrderUncertainty& u, double delta1, double delta2);
 
 /// Upper LFT F_u(P, Δ) for a static Δ (nw × nw, nw = the first nw inputs and outputs of P).
