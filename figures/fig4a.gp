@@ -1,5 +1,6 @@
 # Fig. 4(a): singular values of the shaped plant G_s = W_2 G W_1 (Eq. (12)): its two channels
 # L_DOB and L_x. Data: gen_fig4 -> fig4a.dat (f_Hz, |L_DOB| dB, |L_x| dB, sigma_1, sigma_2).
+data_dir = ARG1; out_file = ARG2
 load 'figures/style.gp'
 set title "Fig. 4(a): singular values of G_s"
 set logscale x
@@ -7,7 +8,7 @@ set format x "10^{%L}"
 set xrange [0.01:1e5]
 set xlabel "frequency [Hz]"
 set ylabel "singular value [dB]"
-set key top right
+set key top right Left reverse
 set arrow 1 from 50, graph 0 to 50, graph 1 nohead ls 5
 set arrow 2 from 100, graph 0 to 100, graph 1 nohead ls 5
 set label 1 "50" at 50, graph 0.04 right offset -0.3,0

@@ -49,15 +49,19 @@ int main(int argc, char** argv) {
         std::ostringstream da, dbk;
         da << "# Fig. 4(a): f_Hz |L_DOB| dB |L_x| dB sigma1(G_s) dB sigma2(G_s) dB\n";
         dbk << "# Fig. 4(b): f_Hz |K_DOB| dB |K_x| dB sigma1(K) dB sigma2(K) dB\n";
-        double blk = 0.0;  // block-diagonal singular values vs sorted channel magnitudes
+        // Block-diagonal G_s: its singular values must be the sorted channel magnitudes. The
+        // block-diagonal K of the joint design (one gamma = 1.1 gamma_min(G_s) for both channels,
+        // Eq. (14)) is NOT diag(K_DOB, K_x) of the per-channel designs plotted here (each channel
+        // at its own gamma): that difference is reported, not checked.
+        double blk = 0.0, blk_k = 0.0;
         for (std::size_t i = 0; i < w.size(); ++i) {
             const double ld = std::abs(fd.at(w[i])(0, 0)), lx = std::abs(fx.at(w[i])(0, 0));
             const double cd_ = std::abs(kd.at(w[i])(0, 0)), cx = std::abs(kx.at(w[i])(0, 0));
             const Index c = static_cast<Index>(i);
             blk = std::max(blk, std::abs(sv_full(0, c) - std::max(ld, lx)) / std::max(ld, lx));
             blk = std::max(blk, std::abs(sv_full(1, c) - std::min(ld, lx)) / std::min(ld, lx));
-            blk = std::max(blk, std::abs(svk_full(0, c) - std::max(cd_, cx)) / std::max(cd_, cx));
-            blk = std::max(blk, std::abs(svk_full(1, c) - std::min(cd_, cx)) / std::min(cd_, cx));
+            blk_k = std::max(blk_k, std::abs(svk_full(0, c) - std::max(cd_, cx)) / std::max(cd_, cx));
+            blk_k = std::max(blk_k, std::abs(svk_full(1, c) - std::min(cd_, cx)) / std::min(cd_, cx));
             char line[200];
             std::snprintf(line, sizeof line, "%.6e %.6f %.6f %.6f %.6f\n", fhz[i], db(ld), db(lx), db(sv_full(0, c)),
                           db(sv_full(1, c)));
@@ -88,6 +92,7 @@ int main(int argc, char** argv) {
         j["ld_dc_gain_db"] = ld_dc;
         j["lx_slope_db_per_decade_1hz_to_fc_over_10"] = slope_x;
         j["block_diagonal_sigma_max_rel"] = blk;
+        j["joint_K_vs_per_channel_K_max_rel"] = blk_k;
         ctx.write_data("fig4.json", j.dump(2) + "\n");
         std::printf("L_DOB: 0 dB crossover %.3f Hz (DC %.3f dB); L_x: %.3f Hz, slope %.2f dB/dec; achieved K_inf G_s: %.3f, %.3f Hz\n",
                     bd, ld_dc, bx, slope_x, bd_ach, bx_ach);
@@ -96,19 +101,22 @@ int main(int argc, char** argv) {
                                 "the shaped plant channel of Eq. (12).";
         ctx.claims.add({"ld_bandwidth_hz", "Sec. 3, Fig. 4(a)", "bandwidth of L_DOB = W_DOB2 G_x W_DOB1 (0 dB crossover of |L_DOB|)",
                         "Hz", 50.0, bd, 5.0, "'50Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
-                        Comparison::Within, "paper", "reproduced",
+                        Comparison::Within, "paper", "not reproduced",
                         "crossover " + f(bd, 4) + " Hz; L_DOB DC gain " + f(ld_dc, 3) +
                             " dB (paper: 3 dB), so the 0 dB crossover is also the -3 dB-from-DC point of the low-pass; "
                             "achieved loop K_inf L_DOB crosses at " + f(bd_ach, 4) + " Hz." + why});
         ctx.claims.add({"lx_bandwidth_hz", "Sec. 3, Fig. 4(a)", "bandwidth of L_x = W_x2 G_x W_x1 (0 dB crossover of |L_x|)", "Hz",
                         100.0, bx, 5.0, "'100Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
-                        Comparison::Within, "paper", "reproduced",
+                        Comparison::Within, "paper", "not reproduced",
                         "crossover " + f(bx, 4) + " Hz; slope from 1 Hz to a decade below crossover " + f(slope_x, 3) +
                             " dB/dec (paper: -20); achieved loop K_inf L_x crosses at " + f(bx_ach, 4) + " Hz." + why});
         ctx.claims.add({"fig4_block_diagonal_sigma", "Eq. (12), (14)",
-                        "singular values of block-diagonal G_s and K equal the sorted channel magnitudes (max rel. diff)", "",
+                        "singular values of block-diagonal G_s equal the sorted channel magnitudes (max rel. diff)", "",
                         0.0, blk, 1e-7,
                         "W_x1 has poles 8 decades apart: relative rounding ~ eps x 1e8 ~ 2e-8; five times that",
-                        Comparison::Within, "invariant", "reproduced", ""});
+                        Comparison::Within, "invariant", "reproduced",
+                        "Fig. 4(b) plots the per-channel K_DOB, K_x (each at 1.1 gamma_min of its channel, as used for Q "
+                        "and Fig. 8); the joint design of Eq. (14) (one gamma for G_s) differs by up to " +
+                            f(blk_k, 3) + " relative"});
     });
 }

@@ -133,13 +133,29 @@ int main(int argc, char** argv) {
         const Poly& pdn = qp.den; // {1, 3.3e3, 4.7e6, 2.1e9, 3.1e11}
         double worst = std::numeric_limits<double>::quiet_NaN();
         std::string coef_note;
-        const bool same_order = qa.reduced.order == static_cast<Index>(pdn.size() - 1);
+        // Our exact minimal Q has more states than the printed 4, so the coefficient comparison
+        // uses the order-4 balanced truncation of it (error bound 2 x tail of the HSVs, reported).
+        const Index np = static_cast<Index>(pdn.size() - 1);
+        const bool same_order = qa.minimal.order >= np;
+        ReductionResult q4;
+        Poly n4, d4;
         if (same_order) {
+            q4 = balanced_reduction(qa.minimal.sys, np, ReductionMethod::Truncation);
+            std::vector<cd> pa, pz;
+            const VectorXcd ea = q4.sys.poles();
+            for (Index i = 0; i < ea.size(); ++i) pa.push_back(ea(i));
+            Eigen::EigenSolver<MatrixXd> es(q4.sys.A - q4.sys.B * q4.sys.C, false);
+            for (Index i = 0; i < es.eigenvalues().size(); ++i) pz.push_back(es.eigenvalues()(i));
+            // den = det(sI - A); num = det(sI - A + BC) - det(sI - A)   (D = 0 after truncation)
+            d4 = poly(pa);
+            const Poly p2 = poly(pz);
+            n4.assign(d4.size(), 0.0);
+            for (std::size_t i = 0; i < d4.size(); ++i) n4[i] = p2[i] - d4[i];
             worst = 0.0;
-            const std::size_t nd = qa.den_reduced.size();
+            const std::size_t nd = d4.size();
             std::vector<std::pair<double, double>> pairs;  // (ours, printed)
-            for (std::size_t i = 1; i < pdn.size(); ++i) pairs.push_back({qa.den_reduced[i], pdn[i]});
-            for (std::size_t i = 0; i < pn.size(); ++i) pairs.push_back({qa.num_reduced[nd - pn.size() + i], pn[i]});
+            for (std::size_t i = 1; i < pdn.size(); ++i) pairs.push_back({d4[i], pdn[i]});
+            for (std::size_t i = 0; i < pn.size(); ++i) pairs.push_back({n4[nd - pn.size() + i], pn[i]});
             const char* names[] = {"a3", "a2", "a1", "a0", "b1", "b0"};
             for (std::size_t i = 0; i < pairs.size(); ++i) {
                 const double r = std::abs(pairs[i].first - pairs[i].second) / half_unit_two_digits(pairs[i].second);
@@ -147,8 +163,9 @@ int main(int argc, char** argv) {
                 coef_note += std::string(i ? "; " : "") + names[i] + " " + f(pairs[i].first, 3) + " vs " +
                              f(pairs[i].second, 2) + " (" + f(r, 3) + " half-units)";
             }
-            coef_note += "; our s^3, s^2 numerator terms " + f(qa.num_reduced[1], 3) + ", " + f(qa.num_reduced[2], 3) +
-                         " (printed 0)";
+            coef_note += "; our s^3, s^2 numerator terms " + f(n4[1], 3) + ", " + f(n4[2], 3) +
+                         " (printed 0); order-4 truncation error bound " + f(q4.error_bound, 3) +
+                         ", poles " + roots_text(q4.sys.poles());
         } else {
             coef_note = "reduced order " + std::to_string(qa.reduced.order) + " differs from the printed 4: no coefficient match";
         }
@@ -201,7 +218,7 @@ int main(int argc, char** argv) {
         // --- ledger ---
         ctx.claims.add({"q_dc_gain_db", "Sec. 3, Fig. 5", "DC gain of Q = -K_DOB G_x/(1 - K_DOB G_x), 20 log10|Q(0)|", "dB",
                         0.0, qa.dc_gain_db, 0.5, "printed as '0dB': half a unit of the last printed digit",
-                        Comparison::Within, "paper", "reproduced", "|Q(0)| = " + f(std::pow(10.0, qa.dc_gain_db / 20.0), 8)});
+                        Comparison::Within, "paper", "not reproduced", "|Q(0)| = " + f(std::pow(10.0, qa.dc_gain_db / 20.0), 8)});
         ctx.claims.add({"q_cutoff_hz", "Sec. 3, Fig. 5",
                         "cut-off of Q defined as the -3 dB point: lowest f with |Q(j2 pi f)| = |Q(0)|/sqrt(2)", "Hz", 50.0,
                         qa.cutoff_hz, 5.0, "'50Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
@@ -222,8 +239,9 @@ int main(int argc, char** argv) {
                         "Markov parameters: " + std::to_string(qa.relative_degree) + "; poles minus finite zeros: " +
                             std::to_string(qa.relative_degree_pz) + " (relative degree of K_DOB plus 2 of G_x)"});
         ctx.claims.add({"q_coefficients", "Eq. (15)",
-                        "coefficient by coefficient (monic denominators): max |ours - printed| over the six printed "
-                        "coefficients, in half-units of the printed second significant digit",
+                        "coefficient by coefficient (monic denominators) of the order-4 balanced truncation of our "
+                        "minimal Q: max |ours - printed| over the six printed coefficients, in half-units of the "
+                        "printed second significant digit",
                         "half-units", 1.0, worst, 0.0,
                         "the normalization already is the printed precision (two significant digits), so the bound is 1",
                         Comparison::AtMost, "paper", "not reproduced",
@@ -238,9 +256,13 @@ int main(int argc, char** argv) {
                         "two-block " + f(p2.two_block_hinf, 10) + ", four-block " + f(p2.four_block_hinf, 10) +
                             "; pointwise sigma_max max rel. diff on 1200 points " + f(p2.grid_max_rel_diff, 3) +
                             "; route: " + p2.route});
-        const double tol89 = 1e3 * kEps * cond;
+        // Each side evaluates G_x (or its factors) through a realization: near the resonance the
+        // relative error of (jwI - A)^-1 B grows like eps/(2 zeta) (zeta = 0.0035 of Eq. (11)).
+        const double zeta = PlantParameters{}.zeta;
+        const double tol89 = 1e3 * kEps * cond / (2.0 * zeta);
         const std::string reason89 =
-            "1e3 eps x the conditioning of forming 1 - K G on the grid, max (1+|KG|)/|1-KG| = " + f(cond, 3);
+            "1e3 eps x the conditioning of forming 1 - K G on the grid, max (1+|KG|)/|1-KG| = " + f(cond, 3) +
+            ", x 1/(2 zeta) for evaluating the resonant plant near 510.5 rad/s";
         ctx.claims.add({"q_eq9_eq10_agree", "Eqs. (9), (10)",
                         "max over the grid of |Q_Eq9 - Q_Eq10|/|Q_Eq10|, Eq. (9) from the normalized LCF of G_x", "", 0.0,
                         err9, tol89, reason89, Comparison::Within, "invariant", "reproduced", ""});

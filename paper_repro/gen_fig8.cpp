@@ -99,12 +99,12 @@ int main(int argc, char** argv) {
         const std::string about = "'about 4dB': read as 4 dB to the nearest dB, half a unit = 0.5 dB";
         ctx.claims.add({"s_peak_db", "Sec. 4, Fig. 8",
                         "peak of the output sensitivity |S| with DOB, reading (a) of Fig. 3 (inner loop, u = K_x(y-r) + K_DOB y)",
-                        "dB", 4.0, pa.db, 0.5, about, Comparison::Within, "paper", "reproduced",
+                        "dB", 4.0, pa.db, 0.5, about, Comparison::Within, "paper", "not reproduced",
                         "(a) " + f(pa.db, 4) + " dB at " + f(pa.hz, 4) + " Hz; (b) classical " + f(pb.db, 4) +
                             " dB at " + f(pb.hz, 4) + " Hz; without DOB " + f(p0.db, 4) + " dB at " + f(p0.hz, 4) + " Hz"});
         ctx.claims.add({"s_peak_db_classical", "Sec. 4, Fig. 8",
                         "peak of |S| with DOB, reading (b) of Fig. 3 (classical DOB, u = (1-Q)^-1(u_x - Q G^-1 y))", "dB",
-                        4.0, pb.db, 0.5, about, Comparison::Within, "paper", "reproduced",
+                        4.0, pb.db, 0.5, about, Comparison::Within, "paper", "not reproduced",
                         "(b) " + f(pb.db, 4) + " dB at " + f(pb.hz, 4) + " Hz"});
         ctx.claims.add({"s_peak_within_6db", "Sec. 4", "peak |S| with DOB (worse of readings (a), (b)) meets the 6 dB specification",
                         "dB", 6.0, std::max(pa.db, pb.db), 0.0, "a bound stated in the text, no rounding",
@@ -114,7 +114,7 @@ int main(int argc, char** argv) {
                         "the DOB improves the sensitivity everywhere below 50 Hz",
                         "dB", 0.0, std::max(worst_a, worst_b), 0.0, "a qualitative statement: strict, no tolerance",
                         Comparison::AtMost, "paper", "reproduced",
-                        "worst below 50 Hz: (a) " + f(worst_a, 3) + " dB, (b) " + f(worst_b, 3) + " dB; at 1 Hz: (a) " +
+                        "holds only in the strict sense; the size of the improvement is in these numbers. Worst below 50 Hz: (a) " + f(worst_a, 3) + " dB, (b) " + f(worst_b, 3) + " dB; at 1 Hz: (a) " +
                             f(at1_a, 3) + " dB, (b) " + f(at1_b, 3) + " dB"});
     });
 }

@@ -11,6 +11,8 @@
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
 #include "analysis/reduction.hpp"
+#include "linalg/lyapunov.hpp"
+#include "synthesis/ncf.hpp"
 #include "design.hpp"
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
@@ -161,8 +163,10 @@ TEST_CASE("Q-filter of the paper's design: Eq. (9) equals Eq. (10), Eq. (8) reco
     for (std::size_t i = 0; i < w.size(); ++i) {
         const cd q10 = fq.at(w[i])(0, 0), kg = fk.at(w[i])(0, 0) * fg.at(w[i])(0, 0);
         // Both are rational functions of the same K(jw), G(jw): agreement to eps x the
-        // conditioning of 1 - KG, times 1e3 for the factor and Hessenberg evaluations.
-        const double tol = 1e3 * kEps * (1.0 + std::abs(kg)) / std::abs(1.0 - kg);
+        // conditioning of 1 - KG, x 1/(2 zeta) for evaluating the resonant plant through a
+        // realization, times 1e3 for the factor and Hessenberg evaluations.
+        const double tol =
+            1e3 * kEps * (1.0 + std::abs(kg)) / std::abs(1.0 - kg) / (2.0 * paper::PlantParameters{}.zeta);
         CHECK(std::abs(q9[i] - q10) <= tol * std::abs(q10));
         const cd k8 = k_dob_from_q(MatrixXcd::Constant(1, 1, q10), fg.at(w[i]))(0, 0);
         CHECK(std::abs(k8 - fk.at(w[i])(0, 0)) <= tol * std::abs(fk.at(w[i])(0, 0)));
