@@ -54,12 +54,13 @@ bool square_root_balance(const StateSpace& G, StateSpace& out, VectorXd& hsv, st
 
 double sos_vs_ss(const Sos& s, const StateSpace& Gd, const std::vector<double>& w) {
     const FrequencyResponse fr(Gd);
-    double m = 0.0;
+    double m = 0.0, peak = 0.0;
     for (double wk : w) {
         const cd h = fr.at(wk)(0, 0);
-        if (std::abs(h) > 0.0) m = std::max(m, std::abs(evaluate(s, wk) - h) / std::abs(h));
+        peak = std::max(peak, std::abs(h));
+        m = std::max(m, std::abs(evaluate(s, wk) - h));
     }
-    return m;
+    return peak > 0.0 ? m / peak : m;
 }
 
 json sos_json(const Sos& s) {
@@ -69,8 +70,15 @@ json sos_json(const Sos& s) {
 }
 
 json quant_json(const QuantizationReport& q) {
-    return {{"bound_abs", q.bound_abs},       {"bound_rel", q.bound_rel}, {"measured_abs", q.measured_abs},
-            {"measured_rel", q.measured_rel}, {"at_rad_s", q.at_rad_s},  {"grid_points", q.points}};
+    return {{"bound_abs", q.bound_abs},
+            {"bound_rel_to_peak", q.peak > 0.0 ? q.bound_abs / q.peak : 0.0},
+            {"bound_rel_pointwise", q.bound_rel},
+            {"bound_rel_pointwise_at_rad_s", q.at_rad_s},
+            {"measured_abs", q.measured_abs},
+            {"measured_rel_to_peak", q.peak > 0.0 ? q.measured_abs / q.peak : 0.0},
+            {"measured_rel_pointwise", q.measured_rel},
+            {"peak_gain", q.peak},
+            {"grid_points", q.points}};
 }
 
 std::string g17(double v) {
@@ -208,10 +216,10 @@ std::string to_c_header(const Export& x) {
         o << "/* ---- " << e.name << ": " << e.description << " ---- */\n";
         if (e.has_sos) {
             const Sos sf = round_to_float(e.sos);
-            o << "/* float quantization, sections: |dH| <= " << g17(e.quant_sos.bound_abs) << " (relative "
-              << g17(e.quant_sos.bound_rel) << "), measured " << g17(e.quant_sos.measured_abs) << " */\n";
-            o << "/* float quantization, balanced state space: |dH| <= " << g17(e.quant_ss.bound_abs) << " (relative "
-              << g17(e.quant_ss.bound_rel) << "), measured " << g17(e.quant_ss.measured_abs) << " */\n";
+            o << "/* float quantization, sections: |dH| <= " << g17(e.quant_sos.bound_abs) << " (peak gain "
+              << g17(e.quant_sos.peak) << "), measured " << g17(e.quant_sos.measured_abs) << " */\n";
+            o << "/* float quantization, balanced state space: |dH| <= " << g17(e.quant_ss.bound_abs) << " (peak gain "
+              << g17(e.quant_ss.peak) << "), measured " << g17(e.quant_ss.measured_abs) << " */\n";
             o << "#define " << "DOBSHAPE_" << e.name << "_N_SECTIONS " << e.sos.sections.size() << "\n";
             MatrixXd S(static_cast<Index>(e.sos.sections.size()), 6), Sf(S.rows(), 6);
             for (Index i = 0; i < S.rows(); ++i) {

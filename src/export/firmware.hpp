@@ -48,7 +48,7 @@ struct ExportedFilter {
     std::string balancing;    ///< "square-root balanced" or "diagonal (reason)"
     VectorXd hankel_singular_values;  ///< discrete HSVs when balanced
     QuantizationReport quant_sos, quant_ss;  ///< float quantization of the sections / balanced ss
-    double sos_vs_ss_rel_error = 0.0;  ///< max over the grid |H_sos − H_ss| / |H_ss|
+    double sos_vs_ss_rel_error = 0.0;  ///< max over the grid |H_sos − H_ss| / max over the grid |H_ss|
     FrequencyMatch continuous_match;   ///< discrete vs continuous up to 0.1·Nyquist
 };
 

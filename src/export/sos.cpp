@@ -250,6 +250,7 @@ QuantizationReport quantization(const Sos& s, const std::vector<double>& w) {
         const double err = std::abs(evaluate(sf, wk) - H);
         r.bound_abs = std::max(r.bound_abs, bound);
         r.measured_abs = std::max(r.measured_abs, err);
+        r.peak = std::max(r.peak, std::abs(H));
         if (std::abs(H) > 0.0) {
             if (bound / std::abs(H) > r.bound_rel) {
                 r.bound_rel = bound / std::abs(H);
@@ -284,6 +285,7 @@ QuantizationReport quantization(const StateSpace& Gd, const std::vector<double>&
         const double err = std::abs(frf.at(wk)(0, 0) - H);
         r.bound_abs = std::max(r.bound_abs, bound);
         r.measured_abs = std::max(r.measured_abs, err);
+        r.peak = std::max(r.peak, std::abs(H));
         if (std::abs(H) > 0.0) {
             if (bound / std::abs(H) > r.bound_rel) {
                 r.bound_rel = bound / std::abs(H);

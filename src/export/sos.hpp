@@ -66,6 +66,9 @@ struct QuantizationReport {
     double measured_abs = 0.0;  ///< max_ω |H_float − H| with float-rounded coefficients
     double measured_rel = 0.0;
     double at_rad_s = 0.0;      ///< where bound_rel is largest
+    double peak = 0.0;          ///< max_ω |H|: bound_abs / peak is the error relative to the
+                                ///< filter's largest gain (pointwise relative errors blow up
+                                ///< at transmission zeros, e.g. Tustin's zeros at z = −1)
     std::size_t points = 0;
 };
 

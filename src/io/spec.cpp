@@ -262,6 +262,10 @@ DesignSpec parse_spec_text(std::string_view text) {
         j = json::parse(text.begin(), text.end());
     } catch (const json::parse_error& e) {
         throw InvalidArgument(std::string("spec: malformed JSON: ") + e.what());
+    } catch (const json::out_of_range& e) {  // e.g. 1e999: overflows a double
+        throw InvalidArgument(std::string("spec: not a finite number in the JSON text: ") + e.what());
+    } catch (const json::exception& e) {
+        throw InvalidArgument(std::string("spec: malformed JSON: ") + e.what());
     }
     return parse_spec(j);
 }
