@@ -252,8 +252,16 @@ VectorXd osborne_start(const ScalingProblem& P) {
 
 /// BFGS on the smoothed objective at decreasing temperatures; returns the best exact λ_max.
 double minimize_scalings(const ScalingProblem& P, VectorXd& th, const MuOptions& o, double stop_lam, int& iters) {
+    // the best point is judged by λ_max plus its rounding bound (a valid certificate), so the
+    // search cannot drift into a numerically singular D that only looks better
+    auto certified = [&P](const VectorXd& x, double lam) {
+        MatrixXcd Lx, Gx;
+        P.unpack(x, Lx, Gx);
+        return lam + pencil_rounding(P.M, Lx, Gx);
+    };
     double best_lam;
     P.eval(th, 1.0, nullptr, best_lam);
+    best_lam = certified(th, best_lam);
     VectorXd best = th;
     const Index np = P.nparam;
     // temperatures relative to the current λ_max: real μ can lie decades below σ̄(M) (= 1 here)
@@ -299,8 +307,11 @@ double minimize_scalings(const ScalingProblem& P, VectorXd& th, const MuOptions&
             f = fn;
             g = gn;
             if (lamn < best_lam) {
-                best_lam = lamn;
-                best = th;
+                const double cl = certified(th, lamn);
+                if (cl < best_lam) {
+                    best_lam = cl;
+                    best = th;
+                }
             }
             if (best_lam <= stop_lam) break;
             stall = (df <= 1e-12 * std::max(1.0, std::abs(f))) ? stall + 1 : 0;
@@ -347,7 +358,6 @@ MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g,
     }
     MatrixXcd L, G;
     P.unpack(th, L, G);
-    lam += pencil_rounding(Mn, L, G);
     // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
     const double dmax = (L * L.adjoint()).diagonal().real().maxCoeff();
     r.D = L * L.adjoint() / dmax;

@@ -65,7 +65,9 @@ struct BlockStructure {
     void validate() const;
 };
 
-/// Upper-bound certificate: β = bound, with MᴴDM + j(GM − MᴴG) − β²D ≤ 0 (checked: gap).
+/// Upper-bound certificate: β = bound, with MᴴDM + j(GM − MᴴG) − β²D ≤ 0. β² includes a
+/// bound on the rounding error of forming the pencil (n eps ‖L⁻¹‖²(‖M‖²‖D‖ + 2‖G‖‖M‖), D = LLᴴ),
+/// so a certificate stays valid when D is ill conditioned.
 struct MuUpperBound {
     double bound = 0.0;
     MatrixXcd D;   ///< Hermitian positive definite, commutes with Δ
