@@ -148,9 +148,9 @@ int main(int argc, char** argv) {
             for (Index i = 0; i < es.eigenvalues().size(); ++i) pz.push_back(es.eigenvalues()(i));
             // den = det(sI - A); num = det(sI - A + BC) - det(sI - A)   (D = 0 after truncation)
             d4 = poly(pa);
-            const Poly p2 = poly(pz);
+            const Poly pzp = poly(pz);
             n4.assign(d4.size(), 0.0);
-            for (std::size_t i = 0; i < d4.size(); ++i) n4[i] = p2[i] - d4[i];
+            for (std::size_t i = 0; i < d4.size(); ++i) n4[i] = pzp[i] - d4[i];
             worst = 0.0;
             const std::size_t nd = d4.size();
             std::vector<std::pair<double, double>> pairs;  // (ours, printed)
