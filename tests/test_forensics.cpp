@@ -30,7 +30,7 @@ TEST_CASE("printed coefficients of the weights of Eq. (13)", "[forensics]") {
     for (const auto& c : cx) CHECK(!(c.numerator == false && c.index == 0));
 }
 
-TEST_CASE("uniform01 is deterministic and in [0, 1)", "[forensics]") {
+TEST_CASE("uniform01 is deterministic and in the half-open unit interval", "[forensics]") {
     std::uint64_t a = 42, b = 42;
     for (int i = 0; i < 1000; ++i) {
         const double u = fx::uniform01(a);
