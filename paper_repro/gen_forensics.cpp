@@ -321,5 +321,23 @@ int main(int argc, char** argv) {
                         Comparison::Within, "paper", "not reproduced",
                         "printed Q(0) = 1 within rounding needs |K_DOB(0) G_x(0)| >= " + f(l_needed, 1) +
                             "; ours has " + f(kdc, 3) + ", so |Q(0)| = " + f(q_ours_dc, 4)});
+        // Hypothesis: K_DOB taken from the joint design of the block-diagonal G_s (Eq. 14 with
+        // one gamma = 1.1 gamma_min(G_s), set by the feedback channel) instead of the DOB
+        // channel's own gamma. K of the joint design is block diagonal; its (1,1) block is K_DOB.
+        {
+            const StateSpace& Kj = pd.full.K;
+            const StateSpace Kdob_joint(Kj.A, Kj.B.col(0), Kj.C.row(0), Kj.D.block(0, 0, 1, 1));
+            const StateSpace Qj = q_filter(case_study().Gx, Kdob_joint);
+            const double qj_dc_db = 20.0 * std::log10(std::abs(evalfr(Qj, {0.0, 0.0})(0, 0)));
+            ctx.claims.add({"forensics_q_dc_joint_gamma", "Sec. 3, Eq. (14) (forensics, hypothesis: one gamma for G_s)",
+                            "DC gain of Q with K_DOB from the joint design of G_s (gamma = 1.1 gamma_min(G_s))", "dB", 0.0,
+                            qj_dc_db, 0.5, "printed as '0dB': half a unit of the last printed digit", Comparison::Within,
+                            "paper", "not reproduced",
+                            "joint gamma " + f(pd.full.gamma, 4) + " vs the DOB channel's " + f(pd.dob.gamma, 4) +
+                                ": |Q(0)| = " + f(std::pow(10.0, qj_dc_db / 20.0), 4) + " against " + f(q_ours_dc, 4) +
+                                (std::abs(std::pow(10.0, qj_dc_db / 20.0) - 1.0) > std::abs(q_ours_dc - 1.0)
+                                     ? ", further from 1: the choice of gamma does not explain Q(0) = 1"
+                                     : ", closer to 1")});
+        }
     });
 }
