@@ -110,6 +110,27 @@ int main(int argc, char** argv) {
                         Comparison::Within, "paper", "not reproduced",
                         "crossover " + f(bx, 4) + " Hz; slope from 1 Hz to a decade below crossover " + f(slope_x, 3) +
                             " dB/dec (paper: -20); achieved loop K_inf L_x crosses at " + f(bx_ach, 4) + " Hz." + why});
+        // Further statements of Sec. 3 about Fig. 4.
+        ctx.claims.add({"lx_slope_db_per_decade", "Sec. 3, Fig. 4(a)",
+                        "slope of |L_x| from 1 Hz to a decade below its crossover", "dB/dec", -20.0, slope_x, 0.5,
+                        "'-20dB/decade' printed as an integer: half a unit", Comparison::Within, "paper", "reproduced",
+                        "average slope " + f(slope_x, 3) + " dB/dec between 1 Hz and " + f(bx / 10.0, 3) + " Hz"});
+        ctx.claims.add({"ld_dc_gain_db", "Sec. 3, Fig. 4(a)", "DC gain of L_DOB = W_DOB2 G_x W_DOB1, 20 log10 |L_DOB(0)|",
+                        "dB", 3.0, ld_dc, 0.5, "'3dB' printed as an integer: half a unit", Comparison::Within, "paper",
+                        "not reproduced", "see forensics_ldob_dc_gain_db10 for the power-ratio reading"});
+        ctx.claims.add({"ld_bandwidth_below_lx", "Sec. 3, Fig. 4(a)",
+                        "L_DOB has a lower bandwidth than L_x: ratio of the 0 dB crossovers (must be < 1)", "", 1.0,
+                        bd / bx, 0.0, "a strict qualitative statement: no tolerance", Comparison::AtMost, "paper",
+                        "reproduced", "crossovers " + f(bd, 4) + " Hz and " + f(bx, 4) + " Hz"});
+        {
+            const double kx1 = db(std::abs(evalfr(pd.x.K, {0.0, 2.0 * kPi * 0.1})(0, 0)));
+            const double kx2 = db(std::abs(evalfr(pd.x.K, {0.0, 2.0 * kPi * 1.0})(0, 0)));
+            const double slope_k = kx2 - kx1;  // one decade: 0.1 Hz to 1 Hz
+            ctx.claims.add({"kx_lowfreq_slope_db_per_decade", "Sec. 3, Fig. 4(b)",
+                            "slope of |K_x| in the low-frequency region (0.1 Hz to 1 Hz)", "dB/dec", -20.0, slope_k, 0.5,
+                            "'-20dB/decade' printed as an integer: half a unit", Comparison::Within, "paper",
+                            "reproduced", "|K_x| falls " + f(-slope_k, 3) + " dB over the decade 0.1..1 Hz"});
+        }
         ctx.claims.add({"fig4_block_diagonal_sigma", "Eq. (12), (14)",
                         "singular values of block-diagonal G_s equal the sorted channel magnitudes (max rel. diff)", "",
                         0.0, blk, 1e-7,
