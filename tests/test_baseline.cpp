@@ -4,7 +4,12 @@
 
 #include <cmath>
 #include <complex>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
+#include <string>
 
 #include "analysis/dob_analysis.hpp"
 #include "analysis/freqresp.hpp"
@@ -85,4 +90,21 @@ TEST_CASE("classical DOB on the paper's plant: nominally stable, S = (1 - Q)(1 -
     }
     // DOB with Q(0) = 1 and 1 − Q = O(s^2): |S| falls faster than K_x alone at low frequency
     CHECK(cl.s_1hz < b.loops[0].s_1hz);
+}
+
+TEST_CASE("dobshape report: classical baseline table for a SISO spec", "[baseline][cli]") {
+    namespace fs = std::filesystem;
+    const std::string out = (fs::temp_directory_path() / "dobshape_test_baseline_report").string();
+    fs::remove_all(out);
+    const std::string cmd = std::string("'") + DOBSHAPE_CLI_PATH + "' report '" + DOBSHAPE_SOURCE_DIR +
+                            "/paper_repro/paper_spec.json' --out '" + out + "' >/dev/null 2>&1";
+    REQUIRE(std::system(cmd.c_str()) == 0);
+    std::ifstream in(out + "/report.md");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string md = ss.str();
+    CHECK(md.find("## Classical DOB baseline") != std::string::npos);
+    CHECK(md.find("| -3 dB frequency [Hz] |") != std::string::npos);
+    CHECK(md.find("Not applicable") == std::string::npos);
+    fs::remove_all(out);
 }

@@ -1,17 +1,24 @@
 #include "io/design_report.hpp"
 
 #include <cmath>
+#include <complex>
+#include <limits>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <numbers>
 #include <sstream>
 
+#include "analysis/dob_analysis.hpp"
 #include "analysis/freqresp.hpp"
+#include "analysis/hinf_norm.hpp"
+#include "core/error.hpp"
 #include "io/result_json.hpp"
 #include "lti/discretize.hpp"
 #include "lti/interconnect.hpp"
 #include "report/ledger.hpp"
+#include "synthesis/classical_dob.hpp"
+#include "synthesis/dob.hpp"
 
 namespace dobshape::io {
 
@@ -32,6 +39,74 @@ void sig(const StateSpace& G, const std::vector<double>& w, std::vector<double>&
         hi[k] = s(0, static_cast<Index>(k));
         lo[k] = s(s.rows() - 1, static_cast<Index>(k));
     }
+}
+
+/// Zeros, poles and gain of a SISO model: poles of A, transmission zeros, and the gain from
+/// the first nonzero Markov parameter (D, or C A^(rd−1) B with rd = #poles − #zeros).
+Zpk siso_zpk(const StateSpace& G) {
+    const VectorXcd p = G.poles(), z = transmission_zeros(G);
+    std::vector<std::complex<double>> pv(p.data(), p.data() + p.size()), zv(z.data(), z.data() + z.size());
+    const Index rd = p.size() - z.size();
+    double k = G.D(0, 0);
+    if (rd > 0) {
+        MatrixXd v = G.B;
+        for (Index i = 1; i < rd; ++i) v = G.A * v;
+        k = (G.C * v)(0, 0);
+    }
+    return Zpk(zv, pv, k);
+}
+
+double max_re(const MatrixXd& A) {
+    double m = -std::numeric_limits<double>::infinity();
+    if (A.rows() == 0) return m;
+    const VectorXcd e = A.eigenvalues();
+    for (Index i = 0; i < e.size(); ++i) m = std::max(m, e[i].real());
+    return m;
+}
+
+double hinf_or_nan(const StateSpace& s) {
+    const HinfNormResult h = hinf_norm(s);
+    return h.ok ? h.norm : std::numeric_limits<double>::quiet_NaN();
+}
+
+/// The classical DOB baseline section of report.md (SISO): binomial Q_{r+1,r} with the
+/// −3 dB frequency of the loop-shaping Q, both as the inner DOB loop alone on the nominal plant.
+std::string classical_baseline_section(const StateSpace& G, const StateSpace& K, const StateSpace& Q_ls) {
+    std::ostringstream md;
+    md << "\n## Classical DOB baseline\n\n";
+    try {
+        const Zpk P = siso_zpk(G);
+        const int r = std::max(1, relative_degree(P));
+        const int n = r + 1;
+        const double wc = minus3db_frequency(Q_ls);
+        if (!std::isfinite(wc)) throw InvalidArgument("the loop-shaping Q has no -3 dB frequency");
+        const double fc = wc / (2.0 * std::numbers::pi);
+        const double tau = binomial_q_tau_for_cutoff(n, r, fc);
+        const Zpk Qc = binomial_q_zpk(n, r, tau);
+        const StateSpace Qc_ss = to_ss(Qc), one_minus_qc = to_ss(binomial_one_minus_q(n, r, tau));
+        const StateSpace C = classical_dob_controller(P, Qc, StateSpace::gain(MatrixXd::Zero(1, 1)));
+        const double ab_c = max_re(dob_closed_loop(G, C).A);
+        const StateSpace S_ls = output_sensitivity(G, K);  // (1 − G K)^-1 = 1 − Q (Eq. 10)
+        const double w10 = wc / 10.0;
+        const double s10_ls = std::abs(evalfr(S_ls, {0.0, w10})(0, 0)), s10_c = std::abs(evalfr(one_minus_qc, {0.0, w10})(0, 0));
+        md << "Binomial Q_c = sum_{k<=n-r} C(n,k)(tau s)^k / (tau s + 1)^n with n = " << n << ", r = " << r
+           << " (relative degree of the plant), tau = " << fmt(tau) << " s so that its -3 dB frequency equals that of "
+           << "the loop-shaping Q; classical structure u = (1 - Q)^-1 (u_x - Q P^-1 y). Both DOBs alone on the nominal "
+           << "plant: S = 1 - Q, and the loop stays stable for multiplicative plant errors |Delta(jw)| < 1/|Q(jw)|.\n\n"
+           << "| quantity | loop-shaping Q (Eq. 10) | classical Q_c |\n|---|---|---|\n"
+           << "| -3 dB frequency [Hz] | " << fmt(fc) << " | " << fmt(minus3db_frequency(Qc_ss) / (2.0 * std::numbers::pi)) << " |\n"
+           << "| peak abs(Q) (1/peak: multiplicative uncertainty radius) | " << fmt(hinf_or_nan(Q_ls)) << " | "
+           << fmt(hinf_or_nan(Qc_ss)) << " |\n"
+           << "| peak abs(1 - Q) (sensitivity peak) | " << fmt(hinf_or_nan(S_ls)) << " | " << fmt(hinf_or_nan(one_minus_qc)) << " |\n"
+           << "| abs(1 - Q) at f_c/10 [dB] | " << fmt(20.0 * std::log10(s10_ls)) << " | " << fmt(20.0 * std::log10(s10_c)) << " |\n"
+           << "| DOB loop alone: largest closed-loop pole real part | " << fmt(max_re(S_ls.A)) << " | " << fmt(ab_c)
+           << " |\n";
+        if (!(ab_c < 0.0))
+            md << "\nThe classical loop is not internally stable: the nominal inverse cancels the plant's poles.\n";
+    } catch (const std::exception& e) {
+        md << "Not applicable: " << e.what() << "\n";
+    }
+    return md.str();
 }
 
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
@@ -162,6 +237,7 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
         md << "| step disturbance: peak abs(y), y after 0.1 s | " << fmt(step_peak) << ", " << fmt(step_final) << " |\n";
     md << "\nCARE residuals (Eq. 6): X " << fmt(run.design.margin.care_x.rel_residual) << ", Z "
        << fmt(run.design.margin.care_z.rel_residual) << ".\n\n";
+    if (run.Q_min) md << classical_baseline_section(G, K, *run.Q_min) << "\n";
     for (const std::string& f : figures) md << "![" << f << "](" << f << ")\n\n";
     md << "Data: result.json, loop_shapes.dat, controller.dat, sensitivity.dat" << (run.Q_min ? ", q.dat" : "")
        << (have_step ? ", step_disturbance.dat" : "") << ".\n";
