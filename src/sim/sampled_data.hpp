@@ -18,6 +18,17 @@
 /// Exogenous signals are produced on the fly by a callback, and only every `decimation`-th
 /// sample is recorded, so memory is linear in the samples kept, not in the steps taken; the
 /// recursion itself allocates nothing per step.
+///
+/// Fast recursion (simulate()): the loop is advanced as the discrete closed loop
+/// \f$ z_{k+1} = \tilde A z_k + \tilde B [r_k; d_k] \f$, \f$ [y_k; u_k] = \tilde C z_k + D [r_k; d_k] \f$,
+/// in real modal coordinates \f$ x = T z \f$, \f$ \tilde A = T^{-1} A_{cl} T \f$ block diagonal
+/// (1×1 blocks for real eigenvalues, \f$ [a\ b; -b\ a] \f$ for \f$ a \pm jb \f$), so each step
+/// costs O(n) instead of O(n²); outputs are formed only at the recorded samples. The modal
+/// basis is used only when it is well conditioned (κ(T) ≤ 1e6, so the rounding it adds stays
+/// below κ·eps ≈ 2e-10 relative, far under any printed digit) and the eigen-decomposition
+/// residual is at rounding level; otherwise T = I (the dense closed loop).
+/// simulate_reference() is the plain sequential recursion (plant and controller updated in
+/// turn) kept as the cross-check.
 #include <functional>
 #include <vector>
 
@@ -59,8 +70,25 @@ public:
     /// \throws InvalidArgument if steps < 1 or decimation < 1.
     SimulationRecord simulate(Index steps, const ExogenousInputs& w, Index decimation = 1) const;
 
+    /// The same run by the plain sequential recursion (no change of coordinates; O(n²) per
+    /// step). Agrees with simulate() to rounding; kept as its cross-check.
+    SimulationRecord simulate_reference(Index steps, const ExogenousInputs& w, Index decimation = 1) const;
+
+    /// True if simulate() runs in modal coordinates (false: dense closed loop, T = I).
+    bool uses_modal_form() const { return modal_; }
+
 private:
+    void build_fast_recursion();
+
     StateSpace Pd_, Kd_;
+    // Fast recursion (see the file comment): z = [real modes (nr); Re parts (npair); Im parts (npair)].
+    bool modal_ = false;
+    Index nr_ = 0, npair_ = 0;
+    VectorXd lam_;        ///< real eigenvalues (nr), or unused when !modal_
+    VectorXd pa_, pb_;    ///< pair blocks [a b; -b a] (npair each)
+    MatrixXd Adense_;     ///< closed-loop A when !modal_
+    MatrixXd Bt_;         ///< T^{-1} B_cl (n × 2ny)
+    MatrixXd Ct_, Dcl_;   ///< C_cl T ((ny+nu) × n), D_cl
 };
 
 /// \brief Continuous-time simulation of a closed loop with inputs [r; d] (ny + ny) and outputs
