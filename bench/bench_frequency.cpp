@@ -31,8 +31,20 @@ std::vector<double> hz_grid(double lo, double hi, std::size_t n) {
 
 }  // namespace
 
-// 10 000 log-spaced points of G_s,x = W_x2 G_x W_x1 (6 states, stiff), reduction included.
+// 10 000 log-spaced points of G_s,x = W_x2 G_x W_x1 (6 states, stiff), reduction included,
+// by the SISO batch path (one workspace, no per-point allocation).
 DOBSHAPE_BENCH(freqresp_10k) {
+    const auto& pd = paper::paper_design();
+    const FrequencyResponse fr(pd.x.Gs);
+    static std::vector<std::complex<double>> g;
+    fr.evaluate_siso(grid_10k(), g);
+    double acc = 0.0;
+    for (const auto& z : g) acc += std::norm(z);
+    bench::keep(acc);
+}
+
+// The same points one at a time through at() (one result matrix allocated per point).
+DOBSHAPE_BENCH(freqresp_10k_at) {
     const auto& pd = paper::paper_design();
     const FrequencyResponse fr(pd.x.Gs);
     double acc = 0.0;

@@ -1,5 +1,6 @@
 #include "analysis/freqresp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -160,26 +161,21 @@ inline cd crecip(cd b) {
 }
 }  // namespace
 
-bool FrequencyResponse::evaluate(cd p, Workspace& ws, MatrixXcd& G) const {
-    const Index n = nx(), m = nu(), q = ny();
-    if (n == 0) {
-        G = D_.cast<cd>();
-        return true;
-    }
-    const auto nn = static_cast<std::size_t>(n), mm = static_cast<std::size_t>(m);
-    ws.M.resize(nn * nn);
-    ws.X.resize(nn * mm);
-    ws.inv.resize(nn);
-    cd* M = ws.M.data();
-    cd* X = ws.X.data();
-    cd* inv = ws.inv.data();
-    const double* h = Hr_.data();
+namespace {
+/// The per-point kernel: G(p) = C~ (pI - H)^{-1} B~ + D for n >= 1 states, written into G
+/// (column-major q x m). MM > 0 fixes the number of inputs at compile time (MM = 1: the SISO
+/// and single-input paths); MM = 0 takes mm_dyn. The arithmetic is the same, operation for
+/// operation, for every MM, so the results are bit-identical. Returns false if pI - H is
+/// exactly singular.
+template <std::size_t MM>
+bool hessenberg_kernel(cd p, std::size_t nn, std::size_t mm_dyn, Index q, const double* h, const double* b,
+                       const MatrixXd& Cm, const MatrixXd& Dm, cd* M, cd* X, cd* inv, cd* G) {
+    const std::size_t mm = MM > 0 ? MM : mm_dyn;
     // Only the Hessenberg part (j >= i - 1) is ever read.
     for (std::size_t i = 0; i < nn; ++i) {
         for (std::size_t j = i == 0 ? 0 : i - 1; j < nn; ++j) M[i * nn + j] = cd(-h[i * nn + j], 0.0);
         M[i * nn + i] += p;
     }
-    const double* b = Br_.data();
     for (std::size_t i = 0; i < nn * mm; ++i) X[i] = cd(b[i], 0.0);
 
     // Eliminate the subdiagonal with partial pivoting between rows k and k+1 (the only
@@ -222,26 +218,73 @@ bool FrequencyResponse::evaluate(cd p, Workspace& ws, MatrixXcd& G) const {
         }
     }
     // G = C~ X + D.
-    G.resize(q, m);
+    const auto m = static_cast<Index>(mm);
     for (Index i = 0; i < q; ++i) {
         for (Index j = 0; j < m; ++j) {
-            double re = D_(i, j), im = 0.0;
+            double re = Dm(i, j), im = 0.0;
             for (std::size_t k = 0; k < nn; ++k) {
-                const double c = C_(i, static_cast<Index>(k));
+                const double c = Cm(i, static_cast<Index>(k));
                 const cd x = X[k * mm + static_cast<std::size_t>(j)];
                 re += c * x.real();
                 im += c * x.imag();
             }
-            G(i, j) = cd(re, im);
+            G[i + j * q] = cd(re, im);
         }
     }
     return true;
+}
+}  // namespace
+
+bool FrequencyResponse::evaluate(cd p, Workspace& ws, MatrixXcd& G) const {
+    const Index n = nx(), m = nu(), q = ny();
+    if (n == 0) {
+        G = D_.cast<cd>();
+        return true;
+    }
+    const auto nn = static_cast<std::size_t>(n), mm = static_cast<std::size_t>(m);
+    ws.M.resize(nn * nn);
+    ws.X.resize(nn * mm);
+    ws.inv.resize(nn);
+    G.resize(q, m);
+    if (m == 1)
+        return hessenberg_kernel<1>(p, nn, mm, q, Hr_.data(), Br_.data(), C_, D_, ws.M.data(), ws.X.data(),
+                                    ws.inv.data(), G.data());
+    return hessenberg_kernel<0>(p, nn, mm, q, Hr_.data(), Br_.data(), C_, D_, ws.M.data(), ws.X.data(),
+                                ws.inv.data(), G.data());
+}
+
+void FrequencyResponse::at_into(double w, MatrixXcd& G) const {
+    const cd p = point(w);
+    thread_local Workspace ws;  // per thread: the object stays shareable between threads
+    if (!evaluate(p, ws, G)) G.setConstant(cd(std::numeric_limits<double>::infinity(), 0.0));
+}
+
+void FrequencyResponse::evaluate_siso(const std::vector<double>& w, std::vector<std::complex<double>>& out) const {
+    if (nu() != 1 || ny() != 1)
+        throw InvalidArgument("FrequencyResponse::evaluate_siso: the model is " + std::to_string(ny()) + " x " +
+                              std::to_string(nu()) + ", not SISO");
+    check_frequencies(w, "FrequencyResponse::evaluate_siso");
+    out.resize(w.size());
+    const auto nn = static_cast<std::size_t>(nx());
+    if (nn == 0) {
+        std::fill(out.begin(), out.end(), cd(D_(0, 0), 0.0));
+        return;
+    }
+    std::vector<cd> M(nn * nn), X(nn), inv(nn);
+    const cd inf(std::numeric_limits<double>::infinity(), 0.0);
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        cd g;
+        const cd p = is_continuous() ? cd(0.0, w[k]) : std::polar(1.0, w[k] * Ts_);
+        out[k] = hessenberg_kernel<1>(p, nn, 1, 1, Hr_.data(), Br_.data(), C_, D_, M.data(), X.data(), inv.data(), &g)
+                     ? g
+                     : inf;
+    }
 }
 
 MatrixXcd FrequencyResponse::at_point(cd p) const {
     if (!std::isfinite(p.real()) || !std::isfinite(p.imag()))
         throw InvalidArgument("FrequencyResponse::at_point: the point must be finite");
-    Workspace ws;
+    thread_local Workspace ws;  // per thread: the object stays shareable between threads
     MatrixXcd G(ny(), nu());
     if (!evaluate(p, ws, G)) G.setConstant(cd(std::numeric_limits<double>::infinity(), 0.0));
     return G;

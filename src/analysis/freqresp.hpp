@@ -42,8 +42,8 @@ std::vector<double> logspace(double lo_exp, double hi_exp, std::size_t n);
 /// for (double w : logspace(-1, 7, 10000)) use(fr.at(w));   // O(n^2) each
 /// double s = fr.sigma_max(510.5);
 /// \endcode
-/// The object is immutable after construction; all evaluation methods are `const` and
-/// allocate their own workspace, so one instance may be shared between threads.
+/// The object is immutable after construction; all evaluation methods are `const` and use
+/// their own (or a thread-local) workspace, so one instance may be shared between threads.
 ///
 /// Cost: about \f$ \tfrac{10}{3} n^3 \f$ flops for the reduction; per point about
 /// \f$ 4 n^2 + 4 n^2 m + 8 n m p \f$ real flops (complex arithmetic).
@@ -66,6 +66,16 @@ public:
     /// \returns the ny x nu response (all entries +inf if a pole lies exactly at that point).
     /// \throws InvalidArgument if w is negative or non-finite.
     MatrixXcd at(double w) const;
+
+    /// As at(), into \p G (resized to ny x nu; no allocation when it already has that size).
+    /// \throws InvalidArgument if w is negative or non-finite.
+    void at_into(double w, MatrixXcd& G) const;
+
+    /// SISO fast path: out[k] = G(jw[k]) (or G(e^{jw[k]Ts})) for every frequency of \p w, into
+    /// \p out (resized to w.size()); +inf at a pole on the contour. Same arithmetic as at(), so
+    /// bit-identical to at(w[k])(0, 0); one workspace for all points, no per-point allocation.
+    /// \throws InvalidArgument if the model is not 1 x 1, or a frequency is negative or non-finite.
+    void evaluate_siso(const std::vector<double>& w, std::vector<std::complex<double>>& out) const;
 
     /// \f$ G(p) \f$ at an arbitrary finite complex point \f$ p \f$ (\f$ s \f$ or \f$ z \f$), in
     /// \f$ O(n^2) \f$. \throws InvalidArgument if p is not finite.
