@@ -1,9 +1,17 @@
 // libFuzzer target for the design-spec parser (issue 7).
 //
-// Build (clang from Debian; not part of the default CMake build):
-//   clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -Isrc -I/usr/include/eigen3 \
-//       fuzz/spec_fuzzer.cpp src/io/spec.cpp src/lti/*.cpp src/linalg/*.cpp -o build-fuzz/spec_fuzzer
-//   build-fuzz/spec_fuzzer -max_total_time=60 tests/bad_specs paper_repro
+// Build (clang from Debian; not part of the default CMake build), seed corpus, run:
+//   mkdir -p build-fuzz/corpus && cp tests/bad_specs/*.json paper_repro/*.json build-fuzz/corpus/
+//   clang++ -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize=pointer-overflow \
+//       -fno-sanitize-recover=undefined \
+//       -Isrc -I/usr/include/eigen3 fuzz/spec_fuzzer.cpp src/io/spec.cpp src/lti/*.cpp src/linalg/*.cpp \
+//       src/analysis/freqresp.cpp -o build-fuzz/spec_fuzzer
+//   build-fuzz/spec_fuzzer -max_total_time=60 build-fuzz/corpus
+// libFuzzer adds new inputs to the first corpus directory, so the corpus is a copy outside the
+// source tree (never tests/bad_specs itself: the bad-spec test reads every file there).
+// pointer-overflow is off: Eigen 3.4 forms row/block views of zero-size matrices (the B of a
+// bare matrix, static gains with nx = 0) by adding an offset to their null data pointer, which
+// UBSan reports on the first seed although nothing is dereferenced.
 // Property: parse_spec_text() either returns a spec whose systems are well formed or throws
 // InvalidArgument (NumericalFailure from a realization is also acceptable); anything else —
 // another exception, a crash, a sanitizer report — is a bug.
