@@ -7,52 +7,14 @@
 #include <utility>
 #include <vector>
 
+#include "linalg/balance.hpp"
+
 namespace dobshape {
 
 namespace {
 
 using cd = std::complex<double>;
 
-/// Power-of-two diagonal balancing of a square matrix, in place: M <- T^{-1} M T with
-/// T = diag(t), t_i powers of two (so the similarity is exact in floating point).
-/// Parlett–Reinsch / EISPACK `balanc` (LAPACK `dgebal` with job 'S', no permutations): sweep
-/// until no row/column pair changes the sum of their off-diagonal 1-norms by 5 %.
-/// Private copy; to be replaced by linalg/balance.hpp once that exists.
-VectorXd balance_in_place(MatrixXd& M) {
-    const Index n = M.rows();
-    VectorXd t = VectorXd::Ones(n);
-    constexpr double radix = 2.0, radix2 = 4.0;
-    // Keep scale factors in a range where no entry can overflow or underflow to zero.
-    constexpr double fmax = 0x1p+500, fmin = 0x1p-500;
-    for (int sweep = 0; sweep < 200; ++sweep) {
-        bool converged = true;
-        for (Index i = 0; i < n; ++i) {
-            // Off-diagonal 1-norms of column i and row i.
-            const double c = M.col(i).head(i).cwiseAbs().sum() + M.col(i).tail(n - i - 1).cwiseAbs().sum();
-            const double r = M.row(i).head(i).cwiseAbs().sum() + M.row(i).tail(n - i - 1).cwiseAbs().sum();
-            if (!(c > 0.0) || !(r > 0.0)) continue;
-            double g = r / radix, f = 1.0, cc = c;
-            const double s = c + r;
-            while (cc < g && t(i) * f < fmax) {
-                f *= radix;
-                cc *= radix2;
-            }
-            g = r * radix;
-            while (cc >= g && t(i) * f > fmin) {
-                f /= radix;
-                cc /= radix2;
-            }
-            if ((cc + r) / f < 0.95 * s) {
-                converged = false;
-                t(i) *= f;
-                M.row(i) /= f;
-                M.col(i) *= f;
-            }
-        }
-        if (converged) break;
-    }
-    return t;
-}
 
 void check_frequency(double w, const char* who) {
     if (!std::isfinite(w) || w < 0.0)

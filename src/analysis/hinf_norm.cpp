@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/freqresp.hpp"
+#include "linalg/balance.hpp"
 
 namespace dobshape {
 
@@ -15,41 +16,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 /// c of the relative imaginary-axis test (see hinf_continuous).
 constexpr double kAxisC = 1e4;
-
-/// Power-of-two diagonal balancing M <- T^{-1} M T (Parlett–Reinsch, LAPACK dgebal job 'S').
-/// Private copy (the same as in freqresp.cpp); to be replaced by linalg/balance.hpp.
-void balance_in_place(MatrixXd& M) {
-    const Index n = M.rows();
-    VectorXd t = VectorXd::Ones(n);
-    constexpr double radix = 2.0, radix2 = 4.0;
-    constexpr double fmax = 0x1p+500, fmin = 0x1p-500;
-    for (int sweep = 0; sweep < 200; ++sweep) {
-        bool converged = true;
-        for (Index i = 0; i < n; ++i) {
-            const double c = M.col(i).head(i).cwiseAbs().sum() + M.col(i).tail(n - i - 1).cwiseAbs().sum();
-            const double r = M.row(i).head(i).cwiseAbs().sum() + M.row(i).tail(n - i - 1).cwiseAbs().sum();
-            if (!(c > 0.0) || !(r > 0.0)) continue;
-            double g = r / radix, f = 1.0, cc = c;
-            const double s = c + r;
-            while (cc < g && t(i) * f < fmax) {
-                f *= radix;
-                cc *= radix2;
-            }
-            g = r * radix;
-            while (cc >= g && t(i) * f > fmin) {
-                f /= radix;
-                cc /= radix2;
-            }
-            if ((cc + r) / f < 0.95 * s) {
-                converged = false;
-                t(i) *= f;
-                M.row(i) /= f;
-                M.col(i) *= f;
-            }
-        }
-        if (converged) break;
-    }
-}
 
 /// The Hamiltonian M_gamma of hinf_norm's doc comment, for the realization (A, B, C, D).
 /// \pre gamma > sigma_max(D).

@@ -76,4 +76,40 @@ MatrixXd apply_balance(const MatrixXd& A, const VectorXd& d) {
     return d.cwiseInverse().asDiagonal() * A * d.asDiagonal();
 }
 
+Eigen::VectorXd balance_in_place(Eigen::MatrixXd& M) {
+    const Eigen::Index n = M.rows();
+    Eigen::VectorXd t = Eigen::VectorXd::Ones(n);
+    constexpr double radix = 2.0, radix2 = 4.0;
+    // Keep scale factors in a range where no entry can overflow or underflow to zero.
+    constexpr double fmax = 0x1p+500, fmin = 0x1p-500;
+    for (int sweep = 0; sweep < 200; ++sweep) {
+        bool converged = true;
+        for (Eigen::Index i = 0; i < n; ++i) {
+            // Off-diagonal 1-norms of column i and row i.
+            const double c = M.col(i).head(i).cwiseAbs().sum() + M.col(i).tail(n - i - 1).cwiseAbs().sum();
+            const double r = M.row(i).head(i).cwiseAbs().sum() + M.row(i).tail(n - i - 1).cwiseAbs().sum();
+            if (!(c > 0.0) || !(r > 0.0)) continue;
+            double g = r / radix, f = 1.0, cc = c;
+            const double s = c + r;
+            while (cc < g && t(i) * f < fmax) {
+                f *= radix;
+                cc *= radix2;
+            }
+            g = r * radix;
+            while (cc >= g && t(i) * f > fmin) {
+                f /= radix;
+                cc /= radix2;
+            }
+            if ((cc + r) / f < 0.95 * s) {
+                converged = false;
+                t(i) *= f;
+                M.row(i) /= f;
+                M.col(i) *= f;
+            }
+        }
+        if (converged) break;
+    }
+    return t;
+}
+
 }  // namespace dobshape

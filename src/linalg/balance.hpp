@@ -45,4 +45,13 @@ Eigen::VectorXd balance_scaling(const Eigen::MatrixXd& A);
 /// \throws InvalidArgument on size mismatch.
 Eigen::MatrixXd apply_balance(const Eigen::MatrixXd& A, const Eigen::VectorXd& d);
 
+/// Power-of-two diagonal balancing of a square matrix, in place: M <- T^{-1} M T with
+/// T = diag(t), t_i powers of two (so the similarity is exact in floating point).
+/// Parlett–Reinsch / EISPACK `balanc` with off-diagonal 1-norms (balance_scaling() uses the
+/// 2-norms of LAPACK `dgebal`): sweep until no row/column pair changes the sum of their
+/// off-diagonal 1-norms by 5 %; scale factors are kept within 2^±500. Used before the
+/// Hessenberg reduction of the frequency response and on the H∞-norm Hamiltonians.
+/// \returns t.
+Eigen::VectorXd balance_in_place(Eigen::MatrixXd& M);
+
 }  // namespace dobshape
