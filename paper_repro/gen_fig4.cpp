@@ -24,11 +24,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string f(double v, int digits = 4) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*g", digits, v);
-    return b;
-}
+std::string f(double v, int digits = 4) { return sig(v, digits); }
 
 double db(double x) { return 20.0 * std::log10(x); }
 

@@ -32,11 +32,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 
-std::string f(double v, int digits = 4) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*g", digits, v);
-    return b;
-}
+std::string f(double v, int digits = 4) { return sig(v, digits); }
 
 std::string roots_text(const VectorXcd& r) {
     std::string s;

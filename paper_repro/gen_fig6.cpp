@@ -21,11 +21,7 @@ using report::Comparison;
 
 namespace {
 
-std::string f(double v, int digits = 3) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", digits, v);
-    return b;
-}
+std::string f(double v, int digits = 3) { return fixed(v, digits); }
 
 }  // namespace
 

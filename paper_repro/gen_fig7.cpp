@@ -22,16 +22,8 @@ using report::Comparison;
 
 namespace {
 
-std::string f(double v, int digits = 3) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", digits, v);
-    return b;
-}
-std::string g(double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
+std::string f(double v, int digits = 3) { return fixed(v, digits); }
+std::string g(double v) { return sig(v, 3); }
 
 double max_abs_eig(const StateSpace& s) { return s.poles().cwiseAbs().maxCoeff(); }
 

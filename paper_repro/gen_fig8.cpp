@@ -28,11 +28,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string f(double v, int digits = 4) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*g", digits, v);
-    return b;
-}
+std::string f(double v, int digits = 4) { return sig(v, digits); }
 
 struct Peak {
     double db, hz;

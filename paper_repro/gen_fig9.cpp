@@ -33,16 +33,8 @@ using cd = std::complex<double>;
 
 namespace {
 
-std::string f(double v, int digits = 4) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", digits, v);
-    return b;
-}
-std::string g(double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.6g", v);
-    return b;
-}
+std::string f(double v, int digits = 4) { return fixed(v, digits); }
+std::string g(double v) { return sig(v, 6); }
 
 double abscissa(const MatrixXd& A) {
     const VectorXcd p = balance(StateSpace(A, MatrixXd::Zero(A.rows(), 0), MatrixXd::Zero(0, A.rows()), MatrixXd::Zero(0, 0))).poles();

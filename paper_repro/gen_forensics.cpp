@@ -37,16 +37,8 @@ namespace fx = dobshape::paper::forensics;
 
 namespace {
 
-std::string f(double v, int digits = 4) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", digits, v);
-    return b;
-}
-std::string g(double v) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.3g", v);
-    return b;
-}
+std::string f(double v, int digits = 4) { return fixed(v, digits); }
+std::string g(double v) { return sig(v, 3); }
 
 constexpr std::uint64_t kSeed = 0x6D656D7325ULL;  // fixed: the envelope is reproducible run to run
 

@@ -19,11 +19,7 @@ using report::Comparison;
 
 namespace {
 
-std::string f(double v, int digits = 4) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", digits, v);
-    return b;
-}
+std::string f(double v, int digits = 4) { return fixed(v, digits); }
 
 std::string signed_pct(double v) {
     char b[64];

@@ -24,11 +24,7 @@ using report::Comparison;
 
 namespace {
 
-std::string f(double v, int digits = 4) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.*f", digits, v);
-    return b;
-}
+std::string f(double v, int digits = 4) { return fixed(v, digits); }
 
 double db(double v) { return 20.0 * std::log10(v); }
 

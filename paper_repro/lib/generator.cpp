@@ -1,5 +1,6 @@
 #include "generator.hpp"
 
+#include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <iostream>
@@ -7,6 +8,18 @@
 #include "core/error.hpp"
 
 namespace dobshape::paper {
+
+std::string fixed(double v, int digits) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*f", digits, v);
+    return b;
+}
+
+std::string sig(double v, int digits) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.*g", digits, v);
+    return b;
+}
 
 void GeneratorContext::write_data(const std::string& name, const std::string& text) const {
     report::write_file_atomically(data_path(name), text);

@@ -22,6 +22,11 @@ struct GeneratorContext {
     void write_data(const std::string& name, const std::string& text) const;
 };
 
+/// v with `digits` digits after the decimal point (printf "%.*f"), for ledger notes.
+std::string fixed(double v, int digits);
+/// v with `digits` significant digits (printf "%.*g"), for ledger notes.
+std::string sig(double v, int digits);
+
 /// Parses the command line, runs body, writes the claims. Returns the process exit status.
 int run_generator(int argc, char** argv, const std::string& name, const std::function<void(GeneratorContext&)>& body);
 
