@@ -98,6 +98,22 @@ double dist(const std::vector<cd>& a, const std::vector<cd>& b) {
 cd section_num(const Biquad& q, cd zi) { return q.b0 + zi * (q.b1 + zi * q.b2); }
 cd section_den(const Biquad& q, cd zi) { return 1.0 + zi * (q.a1 + zi * q.a2); }
 
+/// Folds one frequency point (exact response H, first-order bound, measured error) into the
+/// running maxima of a QuantizationReport; relative figures skip points where H = 0.
+void accumulate(QuantizationReport& r, double w, cd H, double bound, double err) {
+    r.bound_abs = std::max(r.bound_abs, bound);
+    r.measured_abs = std::max(r.measured_abs, err);
+    r.peak = std::max(r.peak, std::abs(H));
+    if (std::abs(H) > 0.0) {
+        if (bound / std::abs(H) > r.bound_rel) {
+            r.bound_rel = bound / std::abs(H);
+            r.at_rad_s = w;
+        }
+        r.measured_rel = std::max(r.measured_rel, err / std::abs(H));
+    }
+    ++r.points;
+}
+
 }  // namespace
 
 Zpk siso_zpk(const StateSpace& G) {
@@ -248,17 +264,7 @@ QuantizationReport quantization(const Sos& s, const std::vector<double>& w) {
             bound += others * dk[k];
         }
         const double err = std::abs(evaluate(sf, wk) - H);
-        r.bound_abs = std::max(r.bound_abs, bound);
-        r.measured_abs = std::max(r.measured_abs, err);
-        r.peak = std::max(r.peak, std::abs(H));
-        if (std::abs(H) > 0.0) {
-            if (bound / std::abs(H) > r.bound_rel) {
-                r.bound_rel = bound / std::abs(H);
-                r.at_rad_s = wk;
-            }
-            r.measured_rel = std::max(r.measured_rel, err / std::abs(H));
-        }
-        ++r.points;
+        accumulate(r, wk, H, bound, err);
     }
     return r;
 }
@@ -283,17 +289,7 @@ QuantizationReport quantization(const StateSpace& Gd, const std::vector<double>&
             bound += kUnitFloat * ((wr * absA * v)(0, 0) + (absC * v)(0, 0) + (wr * absB)(0, 0));
         }
         const double err = std::abs(frf.at(wk)(0, 0) - H);
-        r.bound_abs = std::max(r.bound_abs, bound);
-        r.measured_abs = std::max(r.measured_abs, err);
-        r.peak = std::max(r.peak, std::abs(H));
-        if (std::abs(H) > 0.0) {
-            if (bound / std::abs(H) > r.bound_rel) {
-                r.bound_rel = bound / std::abs(H);
-                r.at_rad_s = wk;
-            }
-            r.measured_rel = std::max(r.measured_rel, err / std::abs(H));
-        }
-        ++r.points;
+        accumulate(r, wk, H, bound, err);
     }
     return r;
 }

@@ -41,18 +41,21 @@ Index reorder_schur(MatrixXcd& U, MatrixXcd& T, const std::function<bool(cd)>& s
     return s;
 }
 
+namespace {
+/// The argument checks shared by both entry points: square and finite.
+void check_square_finite(const char* fn, Index rows, Index cols, bool finite) {
+    if (rows != cols)
+        throw InvalidArgument(std::string(fn) + ": M must be square, got " + std::to_string(rows) + "x" +
+                              std::to_string(cols));
+    if (!finite) throw InvalidArgument(std::string(fn) + ": M contains NaN or Inf");
+}
+}  // namespace
+
 OrderedSchur ordered_schur(const MatrixXcd& M, const std::function<bool(cd)>& select) {
-    if (M.rows() != M.cols())
-        throw InvalidArgument("ordered_schur: M must be square, got " + std::to_string(M.rows()) + "x" +
-                              std::to_string(M.cols()));
-    if (!M.allFinite()) throw InvalidArgument("ordered_schur: M contains NaN or Inf");
-    OrderedSchur out;
+    check_square_finite("ordered_schur", M.rows(), M.cols(), M.allFinite());
+    OrderedSchur out;  // U, T default to 0x0: the result for an empty M
     const Index n = M.rows();
-    if (n == 0) {
-        out.U = MatrixXcd(0, 0);
-        out.T = MatrixXcd(0, 0);
-        return out;
-    }
+    if (n == 0) return out;
     Eigen::ComplexSchur<MatrixXcd> cs(M, true);
     if (cs.info() != Eigen::Success) throw NumericalFailure("ordered_schur: complex QR iteration did not converge");
     out.U = cs.matrixU();
@@ -63,17 +66,10 @@ OrderedSchur ordered_schur(const MatrixXcd& M, const std::function<bool(cd)>& se
 }
 
 OrderedSchur ordered_schur_real(const Eigen::MatrixXd& M, const std::function<bool(cd)>& select) {
-    if (M.rows() != M.cols())
-        throw InvalidArgument("ordered_schur_real: M must be square, got " + std::to_string(M.rows()) + "x" +
-                              std::to_string(M.cols()));
-    if (!M.allFinite()) throw InvalidArgument("ordered_schur_real: M contains NaN or Inf");
-    OrderedSchur out;
+    check_square_finite("ordered_schur_real", M.rows(), M.cols(), M.allFinite());
+    OrderedSchur out;  // U, T default to 0x0: the result for an empty M
     const Index n = M.rows();
-    if (n == 0) {
-        out.U = MatrixXcd(0, 0);
-        out.T = MatrixXcd(0, 0);
-        return out;
-    }
+    if (n == 0) return out;
     Eigen::RealSchur<Eigen::MatrixXd> rs(M, true);
     if (rs.info() != Eigen::Success)
         throw NumericalFailure("ordered_schur_real: real QR iteration did not converge");
