@@ -2,7 +2,9 @@
 # generators, renders the figures and checks the ledger.
 #
 #   make figures   build, run every generator, render every figure, print the ledger
-#   make test      build and run the Catch2 suite through CTest
+#   make test      the whole test: the Catch2 suite (make unit), the ledger (make check) and
+#                  the rendered walkthrough (make docs-check)
+#   make unit      build and run the Catch2 suite through CTest
 #   make check     write build/ledger.json and build/ledger.md; fail on an unexpected verdict
 #   make bench     run the benchmarks, write build/bench.json
 #   make deps      install the Debian packages (apt-get)
@@ -31,7 +33,7 @@ FIG_PNG    := $(addprefix $(FIGDIR)/,$(addsuffix .png,$(FIG_NAMES)))
 FIG_PDF    := $(addprefix $(FIGDIR)/,$(addsuffix .pdf,$(FIG_NAMES)))
 
 .DELETE_ON_ERROR:
-.PHONY: all deps build test test-slow generators figures check bench clean
+.PHONY: all deps build unit test test-slow generators figures check bench clean
 
 all: figures
 
@@ -46,8 +48,17 @@ build: $(BUILD)/CMakeCache.txt
 	@.ci/deps.sh --check || .ci/deps.sh
 	$(CMAKE) --build $(BUILD) -j$(JOBS)
 
-test: build
+unit: build
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
+
+# The README's test command (and CI's): unit tests, then the reproduction checks (a broken
+# invariant or an unexpected verdict fails), then the walkthrough as a reader sees it (a
+# missing figure or an untypeset equation fails). Sequential on purpose: each step's output
+# is easier to read alone, and check/docs share the generators' outputs.
+test:
+	$(MAKE) --no-print-directory unit
+	$(MAKE) --no-print-directory check
+	$(MAKE) --no-print-directory docs-check
 
 test-slow: build
 	$(BIN)/dobshape_tests "[.slow]"
@@ -87,7 +98,7 @@ clean:
 #                  Pages: docs/pages/*.md, expanded by docs/build_pages.py (ledger tables from
 #                  build/ledger.json, figures from build/figures); MathJax from libjs-mathjax,
 #                  linked into the html folder so the pages work offline.
-# make docs-check  renders the pages in headless Chromium (Debian package chromium; not part of
+# make docs-check  renders the pages in headless Chromium (Debian package chromium; part of
 #                  make test), screenshots them into build/docs/screenshots, and fails if a figure
 #                  is missing or an equation is not typeset.
 DOCS     := $(BUILD)/docs
