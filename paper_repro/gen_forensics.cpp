@@ -331,5 +331,67 @@ int main(int argc, char** argv) {
                                      ? ", further from 1: the choice of gamma does not explain Q(0) = 1"
                                      : ", closer to 1")});
         }
+
+        // Hypothesis: the design was done in discrete time at the 40 kHz rate of Sec. 4 (ZOH of
+        // the shaped plant, discrete normalized coprime factors, b_opt from the Hankel norm).
+        {
+            //! [forensics_discrete]
+            const std::vector<double> rates{5e3, 1e4, 2e4, kSampleRateHz, 1e5, 4e5, 4e6};
+            std::vector<fx::DiscreteEps> dx, dd;
+            for (double r : rates) {
+                dx.push_back(fx::discrete_eps_max(pd.x.Gs, r));
+                dd.push_back(fx::discrete_eps_max(pd.dob.Gs, r));
+            }
+            //! [forensics_discrete]
+            const double ex_c = pd.x.margin.eps_max, ed_c = pd.dob.margin.eps_max;
+            std::size_t i40 = 0;
+            for (std::size_t i = 0; i < rates.size(); ++i)
+                if (rates[i] == kSampleRateHz) i40 = i;
+            const fx::DiscreteEps& x40 = dx[i40];
+            const double gs40 = std::min(x40.eps_hankel, dd[i40].eps_hankel);
+            std::string dat = "# rate_hz eps_x_discrete eps_dob_discrete eps_x_continuous eps_dob_continuous (ZOH, b_opt via Hankel norm)\n";
+            std::string trend;
+            double worst_route = 0.0, worst_res = 0.0, worst_norm = 0.0;
+            for (std::size_t i = 0; i < rates.size(); ++i) {
+                dat += sig(rates[i], 6) + " " + f(dx[i].eps_hankel, 10) + " " + f(dd[i].eps_hankel, 10) + " " + f(ex_c, 10) + " " +
+                       f(ed_c, 10) + "\n";
+                trend += (trend.empty() ? "" : ", ") + sig(rates[i] / 1e3, 4) + " kHz " + f(dx[i].eps_hankel);
+                for (const fx::DiscreteEps* e : {&dx[i], &dd[i]}) {
+                    worst_route = std::max({worst_route, std::abs(e->eps_hankel - e->eps_bilinear) / e->eps_hankel,
+                                            std::abs(e->eps_hankel - e->eps_rho) / e->eps_hankel});
+                    worst_res = std::max(worst_res, e->dare_residual);
+                    worst_norm = std::max(worst_norm, e->normalization_error);
+                }
+            }
+            ctx.write_data("forensics_discrete.dat", dat);
+            std::printf("discrete eps_max (ZOH): %s; continuous %.6f\n", trend.c_str(), ex_c);
+            const double shift = x40.eps_hankel - ex_c;
+            ctx.claims.add({"forensics_eps_max_discrete_40k", "Sec. 3 and Sec. 4 (forensics, hypothesis: design at 40 kHz)",
+                            "eps_max(G_s) of the ZOH-sampled shaped plant at 40 kHz (discrete normalized coprime factors, b_opt)",
+                            "", pe, gs40, tol_eps, printed, Comparison::Within, "paper", "not reproduced",
+                            "feedback channel " + f(x40.eps_hankel) + " (continuous " + f(ex_c) + ", shift " + f(shift, 5) +
+                                "), DOB channel " + f(dd[i40].eps_hankel) + " (continuous " + f(ed_c) + "); 0.626 needs " +
+                                f(pe - ex_c, 4) + " above the continuous value, sampling moves it " +
+                                (shift < 0.0 ? "the other way" : "the same way") + " by " + f(std::abs(shift), 4) + " (" +
+                                f(100.0 * std::abs(shift) / (pe - ex_c), 1) + " % of the gap" +
+                                (shift < 0.0 ? " in the wrong direction" : "") +
+                                "): discretization does not explain 0.626. Trend (feedback channel): " + trend});
+            ctx.claims.add({"forensics_eps_discrete_routes_agree", "Eq. (5), discrete (invariant)",
+                            "max relative difference between the Hankel-norm, bilinear-map and (1 + rho(XZ))^-1/2 routes to the discrete eps_max (both channels, all rates)",
+                            "", 0.0, worst_route, 1e-8,
+                            "three routes through different Riccati and Stein solves: eps amplified by the conditioning, which grows with the rate (at 4 MHz the slowest closed-loop modes sit ~2e-6 from the unit circle: eps/2e-6 ~ 1e-10); 1e-8 leaves a factor ~60 over the largest observed",
+                            Comparison::AtMost, "invariant", "reproduced",
+                            "largest difference " + sig(worst_route, 3) + "; largest DARE residual " + sig(worst_res, 3) +
+                                "; largest normalization error of [N M] on the circle " + sig(worst_norm, 3)});
+            const double d40 = std::abs(x40.eps_hankel - ex_c), dlast = std::abs(dx.back().eps_hankel - ex_c);
+            const double predicted = d40 * kSampleRateHz / rates.back();
+            ctx.claims.add({"forensics_eps_discrete_converges", "Eq. (5), discrete (invariant)",
+                            "|eps_d - eps_c| of the feedback channel at 4 MHz: must approach the continuous value at first order in Ts",
+                            "", 0.0, dlast, 2.0 * predicted,
+                            "ZOH error is first order in Ts: the 40 kHz deviation scaled by the rate ratio (100x), with a factor 2 for the higher-order terms",
+                            Comparison::Within, "invariant", "reproduced",
+                            "deviation " + sig(d40, 3) + " at 40 kHz, " + sig(dlast, 3) + " at 4 MHz (first-order prediction " +
+                                sig(predicted, 3) + ")"});
+        }
     });
 }

@@ -59,3 +59,24 @@ TEST_CASE("channel_eps_max matches the design's margin and the envelope is brack
     CHECK(env.values.size() + env.rejected == 20);
     CHECK(env.lo <= env.hi);
 }
+
+TEST_CASE("discrete eps_max of the shaped plant approaches the continuous Eq. (5) value", "[forensics][dare]") {
+    const PaperDesign& pd = paper_design();
+    const double ec = pd.x.margin.eps_max;
+    const fx::DiscreteEps d40 = fx::discrete_eps_max(pd.x.Gs, kSampleRateHz);
+    const fx::DiscreteEps d400 = fx::discrete_eps_max(pd.x.Gs, 10.0 * kSampleRateHz);
+    const fx::DiscreteEps d4m = fx::discrete_eps_max(pd.x.Gs, 100.0 * kSampleRateHz);
+    // three routes to the same number (Hankel norm, bilinear map + CAREs, rho(XZ)): rounding
+    // times the conditioning of the sampled stiff plant, 1e-9 relative (observed ~1e-11)
+    for (const fx::DiscreteEps* d : {&d40, &d400, &d4m}) {
+        CHECK(d->eps_hankel == Approx(d->eps_bilinear).epsilon(1e-9));
+        CHECK(d->eps_hankel == Approx(d->eps_rho).epsilon(1e-9));
+    }
+    // monotone approach, first order in Ts: ten times the rate, about a tenth of the deviation
+    const double e1 = std::abs(d40.eps_hankel - ec), e2 = std::abs(d400.eps_hankel - ec), e3 = std::abs(d4m.eps_hankel - ec);
+    CHECK(e2 < e1);
+    CHECK(e3 < e2);
+    CHECK(e1 / e2 == Approx(10.0).epsilon(0.2));  // higher-order terms in Ts: 20 %
+    CHECK(e2 / e3 == Approx(10.0).epsilon(0.2));
+    CHECK_THROWS_AS(fx::discrete_eps_max(pd.x.Gs, 0.0), InvalidArgument);
+}

@@ -6,7 +6,9 @@
 
 #include "core/error.hpp"
 #include "lti/interconnect.hpp"
+#include "lti/discretize.hpp"
 #include "synthesis/ncf.hpp"
+#include "synthesis/ncf_discrete.hpp"
 
 namespace dobshape::paper::forensics {
 
@@ -194,6 +196,22 @@ std::vector<Misprint> misprint_scan(const TransferFunction& w1, const std::vecto
         }
     }
     return out;
+}
+
+
+DiscreteEps discrete_eps_max(const StateSpace& Gs, double rate_hz) {
+    if (!(rate_hz > 0.0) || !std::isfinite(rate_hz)) throw InvalidArgument("discrete_eps_max: rate_hz must be finite and positive");
+    if (!Gs.is_continuous()) throw InvalidArgument("discrete_eps_max: Gs must be continuous-time");
+    const StateSpace Gd = c2d_zoh(Gs, 1.0 / rate_hz);
+    const DiscreteNcfMargin m = discrete_ncf_margin(Gd);
+    DiscreteEps d;
+    d.rate_hz = rate_hz;
+    d.eps_hankel = m.eps_max;
+    d.eps_bilinear = eps_max_bilinear(Gd);
+    d.eps_rho = 1.0 / std::sqrt(1.0 + m.rho_xz);
+    d.dare_residual = std::max(m.dare_x.rel_residual, m.dare_z.rel_residual);
+    d.normalization_error = m.normalization_error;
+    return d;
 }
 
 }  // namespace dobshape::paper::forensics

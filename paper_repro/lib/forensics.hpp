@@ -114,4 +114,20 @@ struct Misprint {
 std::vector<Misprint> misprint_scan(const TransferFunction& w1, const std::vector<PrintedCoefficient>& coeffs,
                                     const StateSpace& G);
 
+
+/// ε_max of a shaped plant designed in discrete time (hypothesis: the paper's 0.626 came
+/// from a design at the 40 kHz sample rate of Sec. 4). Each field is one route to the same
+/// number; see synthesis/ncf_discrete.hpp.
+struct DiscreteEps {
+    double rate_hz = 0.0;
+    double eps_hankel = 0.0;    ///< (1 − ‖[Ñ M̃]‖_H²)^{1/2}, discrete Gramians of the DARE-built factors
+    double eps_bilinear = 0.0;  ///< Eq. (5) on the bilinear (s = (z−1)/(z+1)) image of the sampled plant
+    double eps_rho = 0.0;       ///< (1 + ρ(XZ))^{-1/2} with the two DARE solutions
+    double dare_residual = 0.0; ///< larger relative residual of the two DAREs
+    double normalization_error = 0.0;  ///< max ‖ÑÑ~ + M̃M̃~ − I‖ on the unit circle
+};
+/// ZOH discretization of Gs at rate_hz (c2d_zoh), then the discrete NCF margin.
+/// 	hrows InvalidArgument for rate_hz <= 0 or a discrete Gs; NumericalFailure from the DAREs.
+DiscreteEps discrete_eps_max(const StateSpace& Gs, double rate_hz);
+
 }  // namespace dobshape::paper::forensics

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "linalg/lyapunov.hpp"
+#include "lti/interconnect.hpp"
 #include "synthesis/ncf.hpp"
 
 namespace dobshape {
@@ -51,8 +52,11 @@ DiscreteNcfMargin discrete_ncf_margin(const StateSpace& sys) {
     Df << Wi * D, Wi;
     m.NM = StateSpace(Af, Bf, Wi * C, Df, sys.Ts);
     // Hankel singular values from the discrete Gramians (square-root form, as hankel_singular_values()).
-    const MatrixXd P = dlyap(Af, Bf * Bf.transpose());
-    const MatrixXd Qo = dlyap(Af.transpose(), m.NM.C.transpose() * m.NM.C);
+    // Gramians of the power-of-two balanced realization (exact similarity: same Hankel values,
+    // better scaled Stein equations for stiff sampled plants).
+    const StateSpace NMb = balance(m.NM);
+    const MatrixXd P = dlyap(NMb.A, NMb.B * NMb.B.transpose());
+    const MatrixXd Qo = dlyap(NMb.A.transpose(), NMb.C.transpose() * NMb.C);
     const Eigen::JacobiSVD<MatrixXd> svd(psd_factor(Qo).transpose() * psd_factor(P));
     m.hankel_norm = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
     if (!(m.hankel_norm < 1.0))
