@@ -1,6 +1,7 @@
 #include "robust/mu.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -62,24 +63,33 @@ void BlockStructure::validate() const {
 // ---------------------------------------------------------------------------------------
 namespace {
 
+/// The upper-bound machinery is written once for a complex matrix type CM: MatrixXcd in
+/// general, and a dynamic matrix with a small compile-time maximum size (no heap
+/// allocation in the inner loop) when dim ≤ kSmall — the Fig. 9 problem is 3×3.
+constexpr Index kSmall = 4;
+using SmallCMat = Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
+
+template <class CM>
 struct ScalingProblem {
-    const MatrixXcd& M;  // normalized (σ̄ = 1)
+    using RV = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, CM::MaxRowsAtCompileTime, 1>;
+    using CV = Eigen::Matrix<cd, Eigen::Dynamic, 1, 0, CM::MaxRowsAtCompileTime, 1>;
+    const CM& M;  // normalized (σ̄ = 1)
     const BlockStructure& s;
     bool use_g;
     std::vector<Index> off;
     Index n;
     Index nparam = 0;
 
-    ScalingProblem(const MatrixXcd& M_, const BlockStructure& s_, bool g) : M(M_), s(s_), use_g(g), off(offsets(s_)), n(s_.dim()) {
+    ScalingProblem(const CM& M_, const BlockStructure& s_, bool g) : M(M_), s(s_), use_g(g), off(offsets(s_)), n(s_.dim()) {
         for (const Block& b : s.blocks) {
             nparam += is_scalar_type(b.type) ? b.size * b.size : 1;
             if (use_g && b.type == BlockType::RealScalar) nparam += b.size * b.size;
         }
     }
 
-    void unpack(const VectorXd& th, MatrixXcd& L, MatrixXcd& G) const {
-        L = MatrixXcd::Zero(n, n);
-        G = MatrixXcd::Zero(n, n);
+    void unpack(const VectorXd& th, CM& L, CM& G) const {
+        L.setZero(n, n);
+        G.setZero(n, n);
         Index k = 0;
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             const Block& b = s.blocks[bi];
@@ -143,42 +153,45 @@ struct ScalingProblem {
 
     /// Smoothed λ_max (temperature tau) and its gradient; exact λ_max in lam_max.
     double eval(const VectorXd& th, double tau, VectorXd* grad, double& lam_max) const {
-        MatrixXcd L, G;
+        CM L, G;
         unpack(th, L, G);
-        const MatrixXcd D = L * L.adjoint();
-        MatrixXcd A = M.adjoint() * D * M;
+        const CM D = L * L.adjoint();
+        CM A = M.adjoint() * D * M;
         if (use_g) A += kJ * (G * M - M.adjoint() * G);
-        const MatrixXcd Linv = L.triangularView<Eigen::Lower>().solve(MatrixXcd::Identity(n, n));
-        MatrixXcd H = Linv * A * Linv.adjoint();
+        const CM Linv = L.template triangularView<Eigen::Lower>().solve(CM::Identity(n, n));
+        CM H = Linv * A * Linv.adjoint();
         H = 0.5 * (H + H.adjoint()).eval();
         lam_max = std::numeric_limits<double>::infinity();
         // a trial step of the line search may overflow exp(): reject it (the step is halved)
         if (!H.allFinite()) return lam_max;
-        Eigen::SelfAdjointEigenSolver<MatrixXcd> es(H);
+        Eigen::SelfAdjointEigenSolver<CM> es(H, grad ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
         if (es.info() != Eigen::Success) throw NumericalFailure("mu upper bound: Hermitian eigensolver failed");
-        const VectorXd& lam = es.eigenvalues();
+        const RV& lam = es.eigenvalues();
         lam_max = lam(n - 1);
-        VectorXd w(n);
-        for (Index i = 0; i < n; ++i) w(i) = std::exp((lam(i) - lam_max) / tau);
-        const double sw = w.sum();
-        w /= sw;
+        RV w(n);
+        double sw = 0.0;  // summed by hand: GCC flags a vectorized sum of a bounded vector
+        for (Index i = 0; i < n; ++i) {
+            w(i) = std::exp((lam(i) - lam_max) / tau);
+            sw += w(i);
+        }
+        for (Index i = 0; i < n; ++i) w(i) /= sw;
         const double f = lam_max + tau * std::log(sw);
         if (!grad) return f;
-        const MatrixXcd V = Linv.adjoint() * es.eigenvectors();
-        const MatrixXcd MV = M * V;
+        const CM V = Linv.adjoint() * es.eigenvectors();
+        const CM MV = M * V;
         grad->setZero(nparam);
         Index k = 0;
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             const Block& b = s.blocks[bi];
             const Index o = off[bi], r = b.size;
-            MatrixXcd P = MatrixXcd::Zero(r, r), Gam = MatrixXcd::Zero(r, r);
+            CM P = CM::Zero(r, r), Gam = CM::Zero(r, r);
             for (Index i = 0; i < n; ++i) {
                 if (w(i) < 1e-300) continue;
-                const Eigen::VectorXcd p = MV.col(i).segment(o, r), q = V.col(i).segment(o, r);
+                const CV p = MV.col(i).segment(o, r), q = V.col(i).segment(o, r);
                 P += w(i) * (p * p.adjoint() - lam(i) * q * q.adjoint());
                 if (use_g && b.type == BlockType::RealScalar) Gam += w(i) * kJ * (p * q.adjoint() - q * p.adjoint());
             }
-            const MatrixXcd Y = 2.0 * P * L.block(o, o, r, r);
+            const CM Y = 2.0 * P * L.block(o, o, r, r);
             if (is_scalar_type(b.type)) {
                 for (Index a = 0; a < r; ++a) (*grad)(k++) = Y(a, a).real() * L(o + a, o + a).real();
                 for (Index a = 0; a < r; ++a)
@@ -205,15 +218,17 @@ struct ScalingProblem {
 /// A bound on the rounding error of λ_max(L⁻¹(MᴴDM + j(GM − MᴴG))L⁻ᴴ), D = LLᴴ: the Hermitian
 /// eigenproblem is backward stable, the forming of H costs ~ n eps ‖L⁻¹‖² (‖M‖²‖D‖ + 2‖G‖‖M‖).
 /// Added to λ_max so a certificate stays valid when D is ill conditioned (tiny real μ).
-double pencil_rounding(const MatrixXcd& M, const MatrixXcd& L, const MatrixXcd& G) {
+template <class CM>
+double pencil_rounding(const CM& M, const CM& L, const CM& G) {
     const Index n = M.rows();
-    const MatrixXcd Linv = L.triangularView<Eigen::Lower>().solve(MatrixXcd::Identity(n, n));
+    const CM Linv = L.template triangularView<Eigen::Lower>().solve(CM::Identity(n, n));
     const double li = Linv.norm(), mn = M.norm(), dn = (L * L.adjoint()).norm();
     return 4.0 * static_cast<double>(n) * kEps * li * li * (mn * mn * dn + 2.0 * G.norm() * mn);
 }
 
 /// Osborne balancing start: diagonal D on the finest groups the structure allows.
-VectorXd osborne_start(const ScalingProblem& P) {
+template <class CM>
+VectorXd osborne_start(const ScalingProblem<CM>& P) {
     // groups: each element of a scalar block, each full block as one group
     std::vector<std::pair<Index, Index>> grp;  // (offset, size)
     for (std::size_t bi = 0; bi < P.s.blocks.size(); ++bi) {
@@ -251,39 +266,45 @@ VectorXd osborne_start(const ScalingProblem& P) {
 }
 
 /// BFGS on the smoothed objective at decreasing temperatures; returns the best exact λ_max.
-double minimize_scalings(const ScalingProblem& P, VectorXd& th, const MuOptions& o, double stop_lam, int& iters) {
+template <class CM>
+double minimize_scalings(const ScalingProblem<CM>& P, VectorXd& th, const MuOptions& o, double stop_lam, int& iters,
+                         bool warm_started) {
     // the best point is judged by λ_max plus its rounding bound (a valid certificate), so the
     // search cannot drift into a numerically singular D that only looks better
     auto certified = [&P](const VectorXd& x, double lam) {
-        MatrixXcd Lx, Gx;
+        CM Lx, Gx;
         P.unpack(x, Lx, Gx);
-        return lam + pencil_rounding(P.M, Lx, Gx);
+        return lam + pencil_rounding<CM>(P.M, Lx, Gx);
     };
     double best_lam;
     P.eval(th, 1.0, nullptr, best_lam);
     best_lam = certified(th, best_lam);
     VectorXd best = th;
     const Index np = P.nparam;
+    VectorXd g(np), gn(np), p(np), thn(np), sv(np), yv(np), hy(np);
+    MatrixXd Hi(np, np);
     // temperatures relative to the current λ_max: real μ can lie decades below σ̄(M) (= 1 here)
-    for (double rel : {0.3, 0.1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5}) {
+    // a warm start (the neighbouring frequency's optimum) skips the coarse smoothing levels,
+    // which would first move it away from the optimum
+    const std::array<double, 8> temps{0.3, 0.1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5};
+    for (std::size_t ti = warm_started ? 4 : 0; ti < temps.size(); ++ti) {
+        const double rel = temps[ti];
         if (best_lam <= stop_lam) break;
         const double tau = rel * std::max(std::abs(best_lam), 1e-14);
         th = best;
-        VectorXd g(np), gn(np);
         double lam;
         double f = P.eval(th, tau, &g, lam);
-        MatrixXd Hi = MatrixXd::Identity(np, np);
+        Hi.setIdentity();
         int stall = 0;
         for (int it = 0; it < o.max_bfgs_iterations; ++it) {
             ++iters;
-            VectorXd p = -Hi * g;
+            p.noalias() = -Hi * g;
             if (g.dot(p) >= 0.0) {
                 Hi.setIdentity();
                 p = -g;
             }
             const double gp = g.dot(p);
             double t = 1.0, fn = 0.0, lamn = 0.0;
-            VectorXd thn;
             bool ok = false;
             for (int ls = 0; ls < 40; ++ls) {
                 thn = th + t * p;
@@ -295,12 +316,16 @@ double minimize_scalings(const ScalingProblem& P, VectorXd& th, const MuOptions&
                 t *= 0.5;
             }
             if (!ok) break;
-            const VectorXd sv = thn - th, yv = gn - g;
+            sv = thn - th;
+            yv = gn - g;
             const double sy = sv.dot(yv);
             if (sy > 1e-14 * sv.norm() * yv.norm()) {
+                // H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ, expanded as a rank-two update
                 const double rho = 1.0 / sy;
-                const MatrixXd I = MatrixXd::Identity(np, np);
-                Hi = (I - rho * sv * yv.transpose()) * Hi * (I - rho * yv * sv.transpose()) + rho * sv * sv.transpose();
+                hy.noalias() = Hi * yv;
+                const double yhy = yv.dot(hy);
+                Hi.noalias() += (rho * rho * yhy + rho) * (sv * sv.transpose());
+                Hi.noalias() -= rho * (hy * sv.transpose() + sv * hy.transpose());
             }
             const double df = f - fn;
             th = thn;
@@ -322,19 +347,21 @@ double minimize_scalings(const ScalingProblem& P, VectorXd& th, const MuOptions&
     return best_lam;
 }
 
-MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
-                        const MuUpperBound* warm, double lower_known) {
+template <class CM>
+MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
+                          const MuUpperBound* warm, double lower_known) {
     const Index n = s.dim();
     MuUpperBound r;
-    const double sc = Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0);
+    const double sc = Eigen::JacobiSVD<CM>(CM(M)).singularValues()(0);
     if (sc == 0.0) {
         r.D = MatrixXcd::Identity(n, n);
         r.G = MatrixXcd::Zero(n, n);
         return r;
     }
-    const MatrixXcd Mn = M / sc;
-    const ScalingProblem P(Mn, s, use_g);
+    const CM Mn = M / sc;
+    const ScalingProblem<CM> P(Mn, s, use_g);
     VectorXd th = osborne_start(P);
+    bool warm_used = false;
     double lam0;
     P.eval(th, 1.0, nullptr, lam0);
     if (warm && warm->D.rows() == n) {
@@ -343,33 +370,43 @@ MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g,
         if (P.pack(warm->D, Gw, tw)) {
             double lw;
             P.eval(tw, 1.0, nullptr, lw);
-            if (lw < lam0) th = tw;
+            if (lw < lam0) {
+                th = tw;
+                // near the optimum only if it is a certificate of the same kind (not G = 0 for a mixed bound)
+                warm_used = !use_g || (Gw.size() > 0 && Gw.norm() > 0.0);
+            }
         }
     }
     const double lk = lower_known / sc;
     const double stop = lower_known > 0.0 ? lk * lk * (1.0 + o.gap_tol) * (1.0 + o.gap_tol) : -1e300;
     int iters = 0;
-    double lam = minimize_scalings(P, th, o, stop, iters);
+    double lam = minimize_scalings(P, th, o, stop, iters, warm_used);
     // restarts (fresh BFGS metric, temperatures relative to the new λ_max) while they pay off
     for (int rs = 0; rs < 3 && lam > stop; ++rs) {
         const double before = lam;
-        lam = minimize_scalings(P, th, o, stop, iters);
+        lam = minimize_scalings(P, th, o, stop, iters, warm_used);
         if (!(lam < before - 1e-3 * std::abs(before))) break;
     }
-    MatrixXcd L, G;
+    CM L, G;
     P.unpack(th, L, G);
     // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
-    const double dmax = (L * L.adjoint()).diagonal().real().maxCoeff();
-    r.D = L * L.adjoint() / dmax;
-    r.G = sc * G / dmax;
+    const CM D = L * L.adjoint();
+    const double dmax = D.diagonal().real().maxCoeff();
+    r.D = MatrixXcd(D) / dmax;
+    r.G = sc * MatrixXcd(G) / dmax;
     r.bound = sc * std::sqrt(std::max(lam, 0.0));
     r.lmi_max_eig = sc * sc * (lam - std::max(lam, 0.0));
     r.iterations = iters;
     return r;
 }
 
-}  // namespace
+MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
+                        const MuUpperBound* warm, double lower_known) {
+    if (s.dim() <= kSmall) return upper_impl_t<SmallCMat>(M, s, use_g, o, warm, lower_known);
+    return upper_impl_t<MatrixXcd>(M, s, use_g, o, warm, lower_known);
+}
 
+}  // namespace
 MuUpperBound mu_upper_mixed(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, const MuUpperBound* warm,
                             double lower_known) {
     check_matrix(M, s, "mu_upper_mixed");
@@ -424,8 +461,10 @@ double mu_upper_from_certificate(const MatrixXcd& M, const BlockStructure& s, co
 // ---------------------------------------------------------------------------------------
 namespace {
 
+template <class CM>
 struct LowerSearch {
-    const MatrixXcd& M;
+    using CV = Eigen::Matrix<cd, Eigen::Dynamic, 1, 0, CM::MaxRowsAtCompileTime, 1>;
+    const CM M;
     const BlockStructure& s;
     std::vector<Index> off;
     Index n;
@@ -433,23 +472,27 @@ struct LowerSearch {
 
     LowerSearch(const MatrixXcd& M_, const BlockStructure& s_) : M(M_), s(s_), off(offsets(s_)), n(s_.dim()) {}
 
-    void accept(const MatrixXcd& Delta_unit, cd lam) {
-        const double a = std::abs(lam);
-        if (!(a > best.bound)) return;
-        const MatrixXcd Delta = Delta_unit / lam;
-        const double smin =
-            Eigen::JacobiSVD<MatrixXcd>(MatrixXcd::Identity(n, n) - M * Delta).singularValues()(n - 1);
+    /// Δ_unit in the structure with an eigenvalue lam of M Δ_unit: Δ = Δ_unit / lam makes
+    /// I − MΔ singular, and μ ≥ |lam| / σ̄(Δ_unit).
+    void accept(const CM& Du, cd lam) {
+        const double nrm = Eigen::JacobiSVD<CM>(Du).singularValues()(0);
+        if (!(nrm > 0.0)) return;
+        const double a = std::abs(lam) / nrm;
+        // an eigenvalue at the rounding level of M Δ certifies nothing (Δ / λ would be huge)
+        if (!(a > best.bound) || !(a > 1e3 * kEps * M.norm())) return;
+        const CM Delta = Du / lam;
+        const double smin = Eigen::JacobiSVD<CM>(CM::Identity(n, n) - M * Delta).singularValues()(n - 1);
         best.bound = a;
-        best.Delta = Delta;
+        best.Delta = MatrixXcd(Delta);
         best.sigma_min = smin;
     }
 
-    VectorXcd eig(const MatrixXcd& Delta) const {
-        Eigen::ComplexEigenSolver<MatrixXcd> es(M * Delta, false);
+    CV eig(const CM& Delta) const {
+        Eigen::ComplexEigenSolver<CM> es(M * Delta, false);
         return es.eigenvalues();
     }
 
-    static Index nearest(const VectorXcd& v, cd x) {
+    static Index nearest(const CV& v, cd x) {
         Index k = 0;
         for (Index i = 1; i < v.size(); ++i)
             if (std::abs(v(i) - x) < std::abs(v(k) - x)) k = i;
@@ -457,183 +500,346 @@ struct LowerSearch {
     }
 
     /// Real eigenvalues of M Δ(t) along t ∈ [t0, t1] (Δ(t) in the unit ball): sign changes of
-    /// Im λ between tracked eigenvalues, then bisection.
-    void crossings(const std::function<MatrixXcd(double)>& fam, double t0, double t1, int npts) {
+    /// Im λ between tracked eigenvalues on npts intervals, each refined by regula falsi with
+    /// the Illinois modification (superlinear, keeps the bracket) on Im λ(t).
+    template <class F>
+    void crossings(const F& fam, double t0, double t1, int npts) {
         std::vector<double> ts(static_cast<std::size_t>(npts) + 1);
-        std::vector<VectorXcd> ev(ts.size());
+        std::vector<CV> ev(ts.size());
         for (int i = 0; i <= npts; ++i) {
-            ts[static_cast<std::size_t>(i)] = t0 + (t1 - t0) * i / npts;
-            ev[static_cast<std::size_t>(i)] = eig(fam(ts[static_cast<std::size_t>(i)]));
-            const VectorXcd& e = ev[static_cast<std::size_t>(i)];
-            for (Index k = 0; k < e.size(); ++k)  // exactly real (e.g. real M): accept directly
-                if (std::abs(e(k).imag()) <= 1e-13 * std::abs(e(k))) accept(fam(ts[static_cast<std::size_t>(i)]), e(k).real());
+            const std::size_t iu = static_cast<std::size_t>(i);
+            ts[iu] = t0 + (t1 - t0) * i / npts;
+            const CM Di = fam(ts[iu]);
+            ev[iu] = eig(Di);
+            for (Index k = 0; k < ev[iu].size(); ++k)  // exactly real (e.g. real M): accept directly
+                if (std::abs(ev[iu](k).imag()) <= 1e-13 * std::abs(ev[iu](k))) accept(Di, ev[iu](k).real());
         }
-        for (std::size_t i = 0; i + 1 < ts.size(); ++i) {
+        // eigenvalues at the rounding level of M Δ (a rank-deficient M) change the sign of
+        // their imaginary part at random: not crossings worth refining
+        const double noise = 1e3 * kEps * M.norm();
+        struct Cand {
+            std::size_t i;
+            cd la, lb;
+        };
+        std::vector<Cand> cand;
+        for (std::size_t i = 0; i + 1 < ts.size(); ++i)
             for (Index k = 0; k < ev[i].size(); ++k) {
                 const cd la = ev[i](k);
-                if (std::abs(la) <= best.bound) continue;
-                const Index kb = nearest(ev[i + 1], la);
-                const cd lb = ev[i + 1](kb);
-                if ((la.imag() > 0.0) == (lb.imag() > 0.0)) continue;
-                double a = ts[i], b = ts[i + 1];
-                cd lam_a = la, lam_b = lb;
-                for (int it = 0; it < 60 && b - a > 4.0 * kEps * std::max(1.0, std::abs(b)); ++it) {
-                    const double m = 0.5 * (a + b);
-                    const VectorXcd e = eig(fam(m));
-                    const cd lm = e(nearest(e, 0.5 * (lam_a + lam_b)));
-                    if ((lm.imag() > 0.0) == (lam_a.imag() > 0.0)) {
+                const cd lb = ev[i + 1](nearest(ev[i + 1], la));
+                if (std::max(std::abs(la), std::abs(lb)) <= noise) continue;
+                if ((la.imag() > 0.0) != (lb.imag() > 0.0)) cand.push_back({i, la, lb});
+            }
+        // largest first: a crossing cannot beat the best by much more than its end values
+        std::sort(cand.begin(), cand.end(), [](const Cand& x, const Cand& y) {
+            return std::max(std::abs(x.la), std::abs(x.lb)) > std::max(std::abs(y.la), std::abs(y.lb));
+        });
+        for (const Cand& c : cand) {
+            {
+                const std::size_t i = c.i;
+                const cd la = c.la, lb = c.lb;
+                if (2.0 * std::max(std::abs(la), std::abs(lb)) <= best.bound) continue;
+                double a = ts[i], b = ts[i + 1], fa = la.imag(), fb = lb.imag();
+                cd lam_a = la, lam_b = lb, lc = la;
+                double tc = a;
+                int side = 0;
+                const double f0 = std::max(std::abs(fa), std::abs(fb));
+                for (int it = 0; it < 60; ++it) {
+                    double m = (a * fb - b * fa) / (fb - fa);
+                    if (!(m > a && m < b)) m = 0.5 * (a + b);
+                    const CV e = eig(fam(m));
+                    const cd lm = e(nearest(e, lam_a + (lam_b - lam_a) * ((m - a) / (b - a))));
+                    lc = lm;
+                    tc = m;
+                    if (std::abs(lm.imag()) <= 1e-15 * std::abs(lm) || std::abs(lm.imag()) <= 4.0 * kEps * noise) break;
+                    // a tracked branch that does not approach the real axis (two eigenvalues
+                    // exchanged between samples): give up on this candidate
+                    if (it == 12 && std::abs(lm.imag()) > 1e-3 * f0) break;
+                    if ((lm.imag() > 0.0) == (fa > 0.0)) {
                         a = m;
+                        fa = lm.imag();
                         lam_a = lm;
+                        if (side == -1) fb *= 0.5;  // Illinois: the retained end's value halved
+                        side = -1;
                     } else {
                         b = m;
+                        fb = lm.imag();
                         lam_b = lm;
+                        if (side == 1) fa *= 0.5;
+                        side = 1;
                     }
+                    if (b - a <= 4.0 * kEps * std::max(1.0, std::abs(b))) break;
                 }
-                const cd lc = std::abs(lam_a.imag()) < std::abs(lam_b.imag()) ? lam_a : lam_b;
-                const double tc = std::abs(lam_a.imag()) < std::abs(lam_b.imag()) ? a : b;
-                // accept only a genuine real crossing (tracking may have jumped between branches)
-                if (std::abs(lc.imag()) <= 1e-9 * std::abs(lc) && std::abs(lam_a - lam_b) <= 1e-6 * std::abs(lc))
-                    accept(fam(tc), lc.real());
+                // any real eigenvalue of M Δ(t) with Δ(t) in the unit ball is a valid certificate;
+                // accept it only if it is real to a few ulps relative to its size
+                if (std::abs(lc.imag()) <= 1e-10 * std::abs(lc)) accept(fam(tc), lc.real());
             }
         }
     }
 
-    MatrixXcd random_delta(std::mt19937& rng) const {
-        std::normal_distribution<double> N(0.0, 1.0);
-        std::vector<double> v;
-        MatrixXcd D = MatrixXcd::Zero(n, n);
+    // ---- Young–Doyle power iteration -------------------------------------------------
+    struct Power {
+        CV b, z;                  // current vectors
+        std::vector<double> q;    // one value per block (real blocks: q ∈ [−1, 1])
+        double beta = 0.0;
+        bool converged = false;
+        int iterations = 0;
+    };
+
+    /// The structured Δ (unit ball) of the current (a, w) alignment.
+    CM delta_of(const CV& a, const CV& w, const std::vector<double>& q) const {
+        CM D = CM::Zero(n, n);
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
-            const Block& b = s.blocks[bi];
-            const Index o = off[bi], r = b.size;
-            if (b.type == BlockType::RealScalar) {
-                D.block(o, o, r, r) = (N(rng) >= 0 ? 1.0 : -1.0) * MatrixXcd::Identity(r, r);
-            } else if (b.type == BlockType::ComplexScalar) {
-                const double ph = std::atan2(N(rng), N(rng));
-                D.block(o, o, r, r) = std::polar(1.0, ph) * MatrixXcd::Identity(r, r);
+            const Block& bl = s.blocks[bi];
+            const Index o = off[bi], r = bl.size;
+            const auto ab = a.segment(o, r);
+            const auto wb = w.segment(o, r);
+            if (bl.type == BlockType::RealScalar) {
+                for (Index i = 0; i < r; ++i) D(o + i, o + i) = q[bi];
+            } else if (bl.type == BlockType::ComplexScalar) {
+                const cd c = wb.dot(ab);  // wᴴa
+                const cd th = std::abs(c) > 0.0 ? std::conj(c) / std::abs(c) : cd(1.0, 0.0);
+                for (Index i = 0; i < r; ++i) D(o + i, o + i) = th;
             } else {
-                MatrixXcd X(r, r);
-                for (Index i = 0; i < r; ++i)
-                    for (Index j = 0; j < r; ++j) X(i, j) = cd(N(rng), N(rng));
-                D.block(o, o, r, r) = X / Eigen::JacobiSVD<MatrixXcd>(X).singularValues()(0);
+                const double na = ab.norm(), nw = wb.norm();
+                if (na > 0.0 && nw > 0.0) D.block(o, o, r, r) = (wb * ab.adjoint()) / (na * nw);
             }
         }
         return D;
     }
 
-    /// Power iteration on the alignment conditions (see the file comment of mu.hpp).
-    MatrixXcd power_iteration(MatrixXcd Delta, int iters) const {
+    /// Young–Doyle power iteration for the alignment conditions of the mixed lower bound,
+    ///   M b = β a,  Mᴴ z = β w,  b = Q a,  z = Qᴴ w,
+    /// real blocks Q_i = q_i I with q_i = ±1 where Re(w_iᴴ a_i) ≷ 0 and Re(w_iᴴ a_i) = 0 for
+    /// |q_i| < 1; complex scalars Q_i = θ_i I with θ_i w_iᴴ a_i ≥ 0; full blocks
+    /// b_i = (|a_i|/|w_i|) w_i, z_i = (|w_i|/|a_i|) a_i. The phases of a and w are pinned by
+    /// zᴴa > 0, bᴴw > 0 (at a fixed point β is then a real eigenvalue of MQ); the real
+    /// values move by the projected step q_i ← sat(q_i + Re(w_iᴴa_i)/(|w_i||a_i|)).
+    CM power_iteration(Power& P, int iters, CV* a_out = nullptr, CV* w_out = nullptr) const {
+        CV a(n), w(n), bn(n), zn(n);
+        double beta_prev = -1.0;
         for (int it = 0; it < iters; ++it) {
-            const MatrixXcd E = M * Delta;
-            Eigen::ComplexEigenSolver<MatrixXcd> er(E), el(E.adjoint());
-            const VectorXcd& lr = er.eigenvalues();
-            Index k = 0;
-            for (Index i = 1; i < n; ++i)
-                if (std::abs(lr(i)) > std::abs(lr(k))) k = i;
-            const cd lam = lr(k);
-            if (std::abs(lam) == 0.0) break;
-            const Eigen::VectorXcd x = er.eigenvectors().col(k);
-            const Eigen::VectorXcd y = el.eigenvectors().col(nearest(el.eigenvalues(), std::conj(lam)));
-            const cd yx = y.dot(x);  // yᴴx
-            if (std::abs(yx) < 1e-14 * x.norm() * y.norm()) break;
-            const Eigen::VectorXcd z = M.adjoint() * y;
-            const cd kap = std::polar(1.0, -std::arg(lam)) / yx;
-            MatrixXcd Dn = Delta;
+            ++P.iterations;
+            a.noalias() = M * P.b;
+            w.noalias() = M.adjoint() * P.z;
+            const double na = a.norm(), nw = w.norm();
+            if (!(na > 0.0) || !(nw > 0.0)) break;
+            a /= na;
+            w /= nw;
+            const cd ca = P.z.dot(a), cw = P.b.dot(w);
+            if (std::abs(ca) > 0.0) a *= std::conj(ca) / std::abs(ca);
+            if (std::abs(cw) > 0.0) w *= std::conj(cw) / std::abs(cw);
+            double dq = 0.0;
             for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
-                const Block& b = s.blocks[bi];
-                const Index o = off[bi], r = b.size;
-                const Eigen::VectorXcd xb = x.segment(o, r), zb = z.segment(o, r);
-                const cd sv = kap * zb.dot(xb);  // κ zbᴴ xb
-                if (b.type == BlockType::RealScalar) {
-                    if (sv.real() != 0.0) Dn.block(o, o, r, r) = (sv.real() > 0 ? 1.0 : -1.0) * MatrixXcd::Identity(r, r);
-                } else if (b.type == BlockType::ComplexScalar) {
-                    if (std::abs(sv) > 0.0) Dn.block(o, o, r, r) = (std::conj(sv) / std::abs(sv)) * MatrixXcd::Identity(r, r);
+                const Block& bl = s.blocks[bi];
+                const Index o = off[bi], r = bl.size;
+                const auto ab = a.segment(o, r);
+                const auto wb = w.segment(o, r);
+                const double nab = ab.norm(), nwb = wb.norm();
+                if (bl.type == BlockType::RealScalar) {
+                    const double step = nab > 0.0 && nwb > 0.0 ? wb.dot(ab).real() / (nab * nwb) : 0.0;
+                    const double qn = std::clamp(P.q[bi] + step, -1.0, 1.0);
+                    dq = std::max(dq, std::abs(qn - P.q[bi]));
+                    P.q[bi] = qn;
+                    bn.segment(o, r) = qn * ab;
+                    zn.segment(o, r) = qn * wb;
+                } else if (bl.type == BlockType::ComplexScalar) {
+                    const cd c = wb.dot(ab);
+                    const cd th = std::abs(c) > 0.0 ? std::conj(c) / std::abs(c) : cd(1.0, 0.0);
+                    bn.segment(o, r) = th * ab;
+                    zn.segment(o, r) = std::conj(th) * wb;
+                } else if (nab > 0.0 && nwb > 0.0) {
+                    bn.segment(o, r) = (nab / nwb) * wb;
+                    zn.segment(o, r) = (nwb / nab) * ab;
                 } else {
-                    const double nz = zb.norm(), nx = xb.norm();
-                    if (nz > 0.0 && nx > 0.0)
-                        Dn.block(o, o, r, r) = (std::conj(kap) / std::abs(kap)) * (zb * xb.adjoint()) / (nz * nx);
+                    bn.segment(o, r).setZero();
+                    zn.segment(o, r).setZero();
                 }
             }
-            Delta = Dn;
+            const double nb = bn.norm(), nz = zn.norm();
+            if (!(nb > 0.0) || !(nz > 0.0)) break;
+            P.b = bn / nb;
+            P.z = zn / nz;
+            P.beta = na;
+            // converged: β stationary to ~1e3 eps and the real values no longer moving
+            if (beta_prev >= 0.0 && std::abs(na - beta_prev) <= 1e-12 * na && dq <= 1e-10) {
+                P.converged = true;
+                break;
+            }
+            beta_prev = na;
         }
-        return Delta;
+        if (a_out) *a_out = a;
+        if (w_out) *w_out = w;
+        return delta_of(a, w, P.q);
     }
 
-    /// Certifies a unit-ball Δ0: all-complex structures by rotating Δ0; mixed ones by the phase
-    /// of the complex blocks.
-    void certify(const MatrixXcd& D0, int npts) {
+    Power cold_start(std::mt19937& rng) const {
+        std::normal_distribution<double> N(0.0, 1.0);
+        Power P;
+        P.b.resize(n);
+        P.z.resize(n);
+        for (Index i = 0; i < n; ++i) {
+            P.b(i) = cd(N(rng), N(rng));
+            P.z(i) = cd(N(rng), N(rng));
+        }
+        P.b.normalize();
+        P.z.normalize();
+        P.q.assign(s.blocks.size(), 0.0);
+        for (std::size_t bi = 0; bi < s.blocks.size(); ++bi)
+            if (s.blocks[bi].type == BlockType::RealScalar) P.q[bi] = N(rng) >= 0.0 ? 1.0 : -1.0;
+        return P;
+    }
+
+    Power warm_start(const MuLowerBound& w) const {
+        Power P;
+        P.b = w.power_b;
+        P.z = w.power_z;
+        P.q.assign(s.blocks.size(), 0.0);
+        const double sc = w.bound > 0.0 ? w.bound : 1.0;  // Δ = Δ_unit / λ: back to the unit ball
+        for (std::size_t bi = 0; bi < s.blocks.size(); ++bi)
+            if (s.blocks[bi].type == BlockType::RealScalar && w.Delta.rows() == n)
+                P.q[bi] = std::clamp(w.Delta(off[bi], off[bi]).real() * sc, -1.0, 1.0);
+        return P;
+    }
+
+    // ---- certification -----------------------------------------------------------------
+    /// Local certification of a power-iteration Δ0: all-complex structures by rotating Δ0 by
+    /// its eigenvalue; one real block alone by the real eigenvalues of M; otherwise a
+    /// crossing search along each real parameter (the others fixed at Δ0, scaled to the
+    /// boundary) and along the phase of the complex blocks, npts intervals each.
+    void certify_local(const CM& D0, int npts) {
         if (!s.has_real()) {
-            const VectorXcd e = eig(D0);
+            const CV e = eig(D0);
             Index k = 0;
             for (Index i = 1; i < e.size(); ++i)
                 if (std::abs(e(i)) > std::abs(e(k))) k = i;
             if (std::abs(e(k)) > 0.0) accept(D0, e(k));
             return;
         }
-        MatrixXcd Dr = MatrixXcd::Zero(n, n), Dc = MatrixXcd::Zero(n, n);
+        const CV e0 = eig(D0);
+        for (Index k = 0; k < e0.size(); ++k)
+            if (std::abs(e0(k).imag()) <= 1e-13 * std::abs(e0(k))) accept(D0, e0(k).real());
+        std::vector<std::size_t> rb;
+        for (std::size_t i = 0; i < s.blocks.size(); ++i)
+            if (s.blocks[i].type == BlockType::RealScalar) rb.push_back(i);
+        if (rb.size() == 1 && !s.has_complex()) return;  // μ = max |real eig of M|: found above
+        double qm = 0.0;
+        for (std::size_t i : rb) qm = std::max(qm, std::abs(D0(off[i], off[i]).real()));
+        CM base = D0;
+        if (qm > 0.0)
+            for (std::size_t i : rb) base.block(off[i], off[i], s.blocks[i].size, s.blocks[i].size) /= qm;
+        for (std::size_t j : rb) {
+            const Index oj = off[j], rj = s.blocks[j].size;
+            auto fam = [&](double t) {
+                CM D = base;
+                for (Index i = 0; i < rj; ++i) D(oj + i, oj + i) = t;
+                return D;
+            };
+            crossings(fam, -1.0, 1.0, npts);
+        }
+        if (s.has_complex()) phase_scan(base, npts);
+    }
+
+    /// Δ(φ) = Δ_real + e^{jφ} Δ_complex, φ ∈ [0, 2π].
+    void phase_scan(const CM& D0, int npts) {
+        CM Dr = CM::Zero(n, n), Dc = CM::Zero(n, n);
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             const Index o = off[bi], r = s.blocks[bi].size;
             (s.blocks[bi].type == BlockType::RealScalar ? Dr : Dc).block(o, o, r, r) = D0.block(o, o, r, r);
         }
-        if (!s.has_complex()) {
-            const VectorXcd e = eig(D0);
-            for (Index k = 0; k < e.size(); ++k)
-                if (std::abs(e(k).imag()) <= 1e-13 * std::abs(e(k))) accept(D0, e(k).real());
-            return;
-        }
-        crossings([&](double ph) { return MatrixXcd(Dr + std::polar(1.0, ph) * Dc); }, 0.0, 2.0 * M_PI, npts);
+        crossings([&](double ph) { return CM(Dr + std::polar(1.0, ph) * Dc); }, 0.0, 2.0 * M_PI, npts);
     }
 
     /// Boundary of the box in the real parameters (i, j), the others fixed at base values.
-    void pair_boundary(const MatrixXcd& base, std::size_t i, std::size_t j, int npts_edge) {
+    void pair_boundary(const CM& base, std::size_t i, std::size_t j, int npts_edge) {
         const Index oi = off[i], ri = s.blocks[i].size, oj = off[j], rj = s.blocks[j].size;
         auto fam = [&](double t) {
             // t ∈ [0, 2]: (1, −1 + 2t) for t ≤ 1, (1 − 2(t − 1), 1) for t > 1; the other half is −Δ
-            double a, b;
-            if (t <= 1.0) {
-                a = 1.0;
-                b = -1.0 + 2.0 * t;
-            } else {
-                a = 1.0 - 2.0 * (t - 1.0);
-                b = 1.0;
-            }
-            MatrixXcd D = base;
-            D.block(oi, oi, ri, ri) = a * MatrixXcd::Identity(ri, ri);
-            D.block(oj, oj, rj, rj) = b * MatrixXcd::Identity(rj, rj);
+            const double a = t <= 1.0 ? 1.0 : 1.0 - 2.0 * (t - 1.0);
+            const double b = t <= 1.0 ? -1.0 + 2.0 * t : 1.0;
+            CM D = base;
+            for (Index k = 0; k < ri; ++k) D(oi + k, oi + k) = a;
+            for (Index k = 0; k < rj; ++k) D(oj + k, oj + k) = b;
             return D;
         };
         crossings(fam, 0.0, 2.0, 2 * npts_edge);
     }
+
+    /// The exhaustive search (fallback and ground truth): the whole boundary of the box in
+    /// every pair of real parameters (exhaustive for two real blocks, up to the scan
+    /// resolution), then the phase of the complex blocks; two passes from the best so far.
+    void exhaustive(const CM& D0, int npts) {
+        std::vector<std::size_t> rb;
+        for (std::size_t i = 0; i < s.blocks.size(); ++i)
+            if (s.blocks[i].type == BlockType::RealScalar) rb.push_back(i);
+        if (rb.size() < 2) {
+            certify_local(D0, npts);  // one real block: exact (real eigenvalues of M), or a phase scan
+            return;
+        }
+        if (s.has_complex()) phase_scan(D0, npts);
+        CM base = D0;
+        for (int pass = 0; pass < 2; ++pass) {
+            for (std::size_t a = 0; a < rb.size(); ++a)
+                for (std::size_t b = a + 1; b < rb.size(); ++b) pair_boundary(base, rb[a], rb[b], npts);
+            if (best.bound <= 0.0 || (rb.size() == 2 && !s.has_complex())) break;
+            base = CM(best.Delta * best.bound);
+            if (!s.has_complex()) base = base.real().template cast<cd>();
+            if (s.has_complex()) phase_scan(base, npts);
+        }
+    }
 };
+
+template <class CM>
+MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, const MuLowerBound* warm) {
+    LowerSearch<CM> L(M, s);
+    using Power = typename LowerSearch<CM>::Power;
+    using CV = typename LowerSearch<CM>::CV;
+    const Index n = s.dim();
+    std::mt19937 rng(o.seed);
+    std::vector<Power> starts;
+    if (warm && warm->power_b.size() == n && warm->power_z.size() == n) starts.push_back(L.warm_start(*warm));
+    const int cold = warm && !starts.empty() ? std::max(1, o.power_starts - 1) : std::max(1, o.power_starts);
+    for (int i = 0; i < cold; ++i) starts.push_back(L.cold_start(rng));
+    double beta_best = 0.0;
+    bool all_converged = true;
+    const Power* keep = nullptr;
+    CM D_last = CM::Zero(n, n);
+    int iters = 0;
+    for (Power& P : starts) {
+        CV a, w;
+        const CM D0 = L.power_iteration(P, o.power_iterations, &a, &w);
+        iters += P.iterations;
+        const double before = L.best.bound;
+        // an iteration that did not converge is not certified locally: the fallback below
+        // scans the whole boundary anyway
+        if (P.converged || !s.has_real()) L.certify_local(D0, o.certify_points);
+        if (L.best.bound > before || !keep) {
+            keep = &P;
+            D_last = D0;
+        }
+        if (P.converged) beta_best = std::max(beta_best, P.beta);
+        all_converged = all_converged && P.converged;
+    }
+    // The power iteration's claim is verified by the certificate; if they disagree (no
+    // convergence, or a β that no real eigenvalue confirms), fall back to the exhaustive scan.
+    const bool agree = all_converged && L.best.bound > 0.0 && L.best.bound >= (1.0 - 1e-6) * beta_best;
+    L.best.fallback = o.exhaustive_lower || !agree;
+    if (L.best.fallback) L.exhaustive(L.best.bound > 0.0 ? CM(L.best.Delta * L.best.bound) : D_last, o.boundary_points);
+    L.best.converged = agree;
+    L.best.iterations = iters;
+    if (keep) {
+        L.best.power_b = VectorXcd(keep->b);
+        L.best.power_z = VectorXcd(keep->z);
+    }
+    if (L.best.Delta.size() == 0) L.best.Delta = MatrixXcd::Zero(n, n);
+    return L.best;
+}
 
 }  // namespace
 
-MuLowerBound mu_lower(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o) {
+MuLowerBound mu_lower(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, const MuLowerBound* warm) {
     check_matrix(M, s, "mu_lower");
-    LowerSearch L(M, s);
-    std::mt19937 rng(o.seed);
-    std::vector<std::size_t> real_blocks;
-    for (std::size_t i = 0; i < s.blocks.size(); ++i)
-        if (s.blocks[i].type == BlockType::RealScalar) real_blocks.push_back(i);
-    for (int st = 0; st < std::max(1, o.power_starts); ++st) {
-        const MatrixXcd D0 = L.power_iteration(L.random_delta(rng), o.power_iterations);
-        L.certify(D0, o.boundary_points);
-        if (real_blocks.size() == 1 && !s.has_complex()) break;  // μ = max |real eig of M| (certify found it)
-        if (real_blocks.size() >= 2) {
-            MatrixXcd base = D0;
-            // two passes: the second starts from the best certificate so far (scaled to the unit ball)
-            for (int pass = 0; pass < 2; ++pass) {
-                for (std::size_t a = 0; a < real_blocks.size(); ++a)
-                    for (std::size_t b = a + 1; b < real_blocks.size(); ++b)
-                        L.pair_boundary(base, real_blocks[a], real_blocks[b], o.boundary_points);
-                if (L.best.bound <= 0.0 || real_blocks.size() == 2) break;
-                base = (L.best.Delta * L.best.bound).real().cast<cd>();
-                if (s.has_complex()) base = L.best.Delta * L.best.bound;
-            }
-            if (real_blocks.size() == 2 && !s.has_complex()) break;  // exhaustive: no restarts needed
-        }
-    }
-    if (L.best.Delta.size() == 0) L.best.Delta = MatrixXcd::Zero(s.dim(), s.dim());
-    return L.best;
+    if (s.dim() <= kSmall) return lower_impl<SmallCMat>(M, s, o, warm);
+    return lower_impl<MatrixXcd>(M, s, o, warm);
 }
 
 MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o) {
@@ -671,37 +877,43 @@ std::vector<double> mu_frequency_grid(const StateSpace& sys, double lo_exp, doub
 MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector<double>& w, const MuOptions& o) {
     if (w.empty()) throw InvalidArgument("mu_sweep: empty frequency grid");
     if (M.nu() != s.dim() || M.ny() != s.dim()) throw InvalidArgument("mu_sweep: M must be square of the structure's size");
+    s.validate();
     const FrequencyResponse fr(M);
     MuSweep r;
     r.w = w;
-    r.bounds.reserve(w.size() + 2);
-    const MuBounds* prev = nullptr;
-    for (double wk : w) {
-        const MatrixXcd Mw = fr.at(wk);
-        MuBounds b;
-        b.lower = mu_lower(Mw, s, o);
-        b.upper_complex = mu_upper_complex(Mw, s, o, prev ? &prev->upper_complex : nullptr);
+    r.bounds.resize(w.size());
+    std::vector<MatrixXcd> Mw(w.size());
+    // pass 1: lower bounds, each power iteration warm-started from the previous frequency
+    double floor = 0.0;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        Mw[k] = fr.at(w[k]);
+        r.bounds[k].lower = mu_lower(Mw[k], s, o, k > 0 ? &r.bounds[k - 1].lower : nullptr);
+        floor = std::max(floor, r.bounds[k].lower.bound);
+    }
+    floor *= o.upper_floor_rel;
+    // pass 2: upper bounds, warm-started from the previous frequency's certificates
+    auto upper_at = [&](const MatrixXcd& Mk, MuBounds& b, const MuBounds* prev) {
+        const double target = std::max(b.lower.bound, floor);
+        b.upper_complex = mu_upper_complex(Mk, s, o, prev ? &prev->upper_complex : nullptr);
         const MuUpperBound* warm = &b.upper_complex;
-        MuUpperBound cand;
         if (prev) {
             // the better of the previous frequency's mixed certificate and this complex one
             try {
-                const double a = mu_upper_from_certificate(Mw, s, prev->upper.D, prev->upper.G);
+                const double a = mu_upper_from_certificate(Mk, s, prev->upper.D, prev->upper.G);
                 if (a < b.upper_complex.bound) warm = &prev->upper;
             } catch (const InvalidArgument&) {
                 // D numerically singular in double precision: start from the complex bound instead
             }
         }
-        b.upper = mu_upper_mixed(Mw, s, o, warm, b.lower.bound);
-        if (warm != &b.upper_complex && b.upper.bound > (1.0 + 1e-2) * b.lower.bound) {
+        b.upper = mu_upper_mixed(Mk, s, o, warm, target);
+        if (warm != &b.upper_complex && b.upper.bound > (1.0 + 1e-2) * target) {
             // a warm start can sit in a nearly singular D (the minimizer drifts between
             // frequencies); retry from this frequency's complex D and keep the better certificate
-            MuUpperBound alt = mu_upper_mixed(Mw, s, o, &b.upper_complex, b.lower.bound);
+            MuUpperBound alt = mu_upper_mixed(Mk, s, o, &b.upper_complex, target);
             if (alt.bound < b.upper.bound) b.upper = std::move(alt);
         }
-        r.bounds.push_back(std::move(b));
-        prev = &r.bounds.back();
-    }
+    };
+    for (std::size_t k = 0; k < w.size(); ++k) upper_at(Mw[k], r.bounds[k], k > 0 ? &r.bounds[k - 1] : nullptr);
     // golden-section refinement of the two peaks between the neighbours of the best grid points
     auto refine = [&](bool upper) {
         std::size_t ib = 0;
@@ -712,9 +924,11 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
         }
         const double a0 = std::log(r.w[ib > 0 ? ib - 1 : ib]), b0 = std::log(r.w[std::min(ib + 1, r.w.size() - 1)]);
         if (!(b0 > a0) || r.w[ib] == 0.0) return;
+        const MuBounds neighbour = r.bounds[ib];
         auto val = [&](double lw, MuBounds& out) {
-            const MatrixXcd Mw = fr.at(std::exp(lw));
-            out = mu_bounds(Mw, s, o);
+            const MatrixXcd Mk = fr.at(std::exp(lw));
+            out.lower = mu_lower(Mk, s, o, &neighbour.lower);
+            upper_at(Mk, out, &neighbour);
             return upper ? out.upper.bound : out.lower.bound;
         };
         const double g = (std::sqrt(5.0) - 1.0) / 2.0;

@@ -79,17 +79,29 @@ struct MuUpperBound {
 /// Lower-bound certificate: Δ in the structure, σ̄(Δ) = 1/bound, det(I − MΔ) ≈ 0.
 struct MuLowerBound {
     double bound = 0.0;
-    MatrixXcd Delta;           ///< empty when no destabilizing Δ was found (bound = 0)
+    MatrixXcd Delta;           ///< zero when no destabilizing Δ was found (bound = 0)
     double sigma_min = 0.0;    ///< σ_min(I − MΔ) (0 for an exact certificate)
+    bool converged = false;    ///< power iteration converged and its β was confirmed by the certificate
+    bool fallback = false;     ///< the exhaustive boundary scan was run (no convergence, or requested)
+    int iterations = 0;        ///< power-iteration steps, all starts
+    VectorXcd power_b, power_z;  ///< final power-iteration vectors (warm start for a neighbouring frequency)
 };
 
 struct MuOptions {
     int max_bfgs_iterations = 60;  ///< per smoothing temperature
     /// stop the upper-bound optimization once upper ≤ (1 + gap_tol) · lower (lower known)
     double gap_tol = 1e-4;
-    int power_iterations = 30;
-    int power_starts = 3;
-    int boundary_points = 48;  ///< scan points per box edge / per 2π of phase
+    int power_iterations = 60;  ///< per start
+    int power_starts = 3;       ///< cold starts (one fewer when warm-started)
+    int certify_points = 12;    ///< intervals of the local crossing search per real parameter / per 2π of phase
+    int boundary_points = 48;   ///< scan points per box edge / per 2π of phase (exhaustive scan)
+    /// run the exhaustive boundary scan at every call (ground truth; the default runs it only
+    /// when the power iteration does not converge to a certified value)
+    bool exhaustive_lower = false;
+    /// mu_sweep only: stop the upper-bound optimization at a frequency once the bound is below
+    /// upper_floor_rel × (the largest lower bound of the sweep); such points keep a valid but
+    /// not minimized certificate. 0 minimizes everywhere.
+    double upper_floor_rel = 0.0;
     unsigned seed = 1;
 };
 
@@ -105,8 +117,10 @@ MuUpperBound mu_upper_mixed(const MatrixXcd& M, const BlockStructure& s, const M
 /// Complex D-scaling upper bound (real blocks treated as complex), Osborne start.
 MuUpperBound mu_upper_complex(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {},
                               const MuUpperBound* warm = nullptr);
-/// Certified lower bound.
-MuLowerBound mu_lower(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {});
+/// Certified lower bound; \p warm (optional) is a previous result (e.g. the neighbouring
+/// frequency of a sweep) whose vectors and Δ start one power iteration.
+MuLowerBound mu_lower(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {},
+                      const MuLowerBound* warm = nullptr);
 /// All three at one frequency (lower first, so the upper optimization can stop at the gap).
 MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {});
 
