@@ -3,19 +3,32 @@
 // L_x crossover, the Q-filter (Eq. 10) DC gain and cut-off, the output-sensitivity peak for
 // both readings of Fig. 3, and robust stability over the parameter box of Sec. 4 (wn +-15 %,
 // zeta +-5 %) checked directly by closed-loop eigenvalues on a grid of the box (not mu).
+// The rest of the pipeline, beside the as-printed design under the same conditions:
+//  - the Fig. 7 scenario at 40 kHz (time_study.hpp: residualize+Tustin controllers, the
+//    disturbance calibrated on the as-printed no-DOB loop, same seed, same step);
+//  - the structured singular value of Fig. 9 (mixed real mu, wn +-15 %, zeta +-5 %) on a
+//    mu_frequency_grid of ~200 base points, and the brute-force margin k_max (ray search on
+//    closed-loop eigenvalues of the directly perturbed plant), as gen_fig9 does.
 //
-// Writes data/reconstructed.json and the ledger rows recon_*.
+// Writes data/reconstructed.json, recon_q.dat, recon_sens.dat, recon_step.dat,
+// recon_mu_printed.dat, recon_mu_recon.dat and the ledger rows recon_*.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <limits>
 #include <string>
+#include <tuple>
+#include <vector>
 
 #include "analysis/freqresp.hpp"
 #include "design.hpp"
 #include "generator.hpp"
 #include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
+#include "robust/mu.hpp"
+#include "robust/uncertainty.hpp"
+#include "time_study.hpp"
 #include "synthesis/dob.hpp"
 
 using namespace dobshape;
@@ -56,6 +69,70 @@ Outcomes outcomes(const LoopShapingDesign& dob, const LoopShapingDesign& x) {
     o.box_a = box_abscissa(x.K, &dob.K, Fig3Reading::InnerLoop, 11, 11);
     o.box_b = box_abscissa(x.K, &dob.K, Fig3Reading::Classical, 11, 11);
     return o;
+}
+
+/// Fig. 9 for one controller (inputs [r; y]): mixed mu sweep and brute-force margin, as gen_fig9.
+struct Robust {
+    MuSweep sweep;
+    RayMargin ray;
+    double crossing_w = 0.0;  ///< |Im| of the critical closed-loop pole at the brute-force worst point
+};
+
+double max_real_pole(const StateSpace& sys) {
+    const VectorXcd p = balance(sys).poles();
+    double m = -std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
+    return m;
+}
+
+Robust robust(const StateSpace& controller) {
+    const PlantParameters p0;
+    const SecondOrderUncertainty u{p0.k, p0.wn, p0.zeta, kWnVariation, kZetaVariation};
+    const UncertainPlant up = second_order_parametric_lft(u);
+    const StateSpace M = uncertain_closed_loop(up, controller);
+    if (!(max_real_pole(M) < 0.0)) throw NumericalFailure("gen_reconstructed: nominal closed loop is unstable");
+    const BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
+    // 1 rad/s .. 1e5 rad/s: 120 log points plus 40 around each lightly damped mode of M, plus
+    // 150 linear points over [0.6, 1.4] wn0 (the box at scale k <= 2.7 moves the plant's
+    // resonance there; a closed-loop mode that the DOB has damped is not found by the mode
+    // refinement, and the real-parameter mu peak is narrow): ~300 points at ~10 ms each.
+    std::vector<double> w = mu_frequency_grid(M, 0.0, 5.0, 120, 0.05, 40);
+    for (int i = 0; i < 150; ++i) w.push_back(p0.wn * (0.6 + 0.8 * i / 149.0));
+    std::sort(w.begin(), w.end());
+    w.erase(std::unique(w.begin(), w.end()), w.end());
+    Robust r;
+    r.sweep = mu_sweep(M, s, w);
+    const auto direct = [&](const VectorXd& d) {
+        return max_real_pole(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), controller));
+    };
+    const double k_hi = r.sweep.peak_lower > 0.0 ? 3.0 / r.sweep.peak_lower : 1e3;
+    r.ray = rs_margin_bruteforce(direct, 2, 180, k_hi, 150);
+    if (std::isfinite(r.ray.k_max)) {
+        const VectorXcd p = balance(dob_closed_loop(second_order_perturbed(u, r.ray.worst_delta(0), r.ray.worst_delta(1)), controller)).poles();
+        Index k = 0;
+        for (Index i = 1; i < p.size(); ++i)
+            if (p[i].real() > p[k].real()) k = i;
+        r.crossing_w = std::abs(p[k].imag());
+    }
+    return r;
+}
+
+std::string mu_table(const std::string& name, const MuSweep& sw) {
+    std::string t = "# " + name + ": f_Hz mu_upper mu_lower\n";
+    for (std::size_t i = 0; i < sw.w.size(); ++i)
+        t += sig(sw.w[i] / (2.0 * std::numbers::pi), 10) + " " + sig(sw.bounds[i].upper.bound, 10) + " " +
+             sig(sw.bounds[i].lower.bound, 10) + "\n";
+    return t;
+}
+
+/// |H(j 2 pi f)| in dB on a grid.
+std::vector<double> mag_db(const StateSpace& H, const std::vector<double>& f_hz) {
+    std::vector<double> w;
+    for (double f : f_hz) w.push_back(2.0 * std::numbers::pi * f);
+    const auto r = freqresp(H, w);
+    std::vector<double> out;
+    for (const auto& x : r) out.push_back(db(std::abs(x(0, 0))));
+    return out;
 }
 
 }  // namespace
@@ -100,7 +177,6 @@ int main(int argc, char** argv) {
         const TransferFunction wd = recon_w_dob1(p), wx = recon_w_x1(p);
         j["reconstructed"]["w_dob1"] = {{"num", wd.num}, {"den", wd.den}};
         j["reconstructed"]["w_x1"] = {{"num", wx.num}, {"den", wx.den}};
-        ctx.write_data("reconstructed.json", j.dump(2) + "\n");
 
         const std::string src = "reconstructed design (ours, not the paper's)";
         const auto note = [&](double ours_printed, int d) { return "as-printed design: " + f(ours_printed, d); };
@@ -138,5 +214,151 @@ int main(int argc, char** argv) {
                             "rad/s", 0.0, v, 0.0, "strict stability: no tolerance (a grid check, not mu)",
                             Comparison::AtMost, "paper", "reproduced",
                             note(va, 4) + " rad/s (" + (va > 0.0 ? "unstable" : "stable") + " somewhere on the grid)"});
+
+        // ------------------------------------------------------------ Fig. 7 conditions (40 kHz)
+        //! [recon_pipeline]
+        const CaseStudy& cs = case_study();
+        const StateSpace K_rec_b = dob_controller(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical);
+        const StateSpace K_rec_a = dob_controller(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::InnerLoop);
+        const StateSpace K_rec_0 = dob_controller(cs.Gx, r.x.K, nullptr, Fig3Reading::InnerLoop);
+        const auto rt = ControllerDiscretization::ResidualizeTustin;
+        const SampledDataLoop loop_rec_b(cs.Gx, discrete_controller(K_rec_b, rt).K);
+        const SampledDataLoop loop_rec_a(cs.Gx, discrete_controller(K_rec_a, rt).K);
+        const SampledDataLoop loop_rec_0(cs.Gx, discrete_controller(K_rec_0, rt).K);
+        const SampledDataLoop loop_asp_b = sampled_loop(LoopCase::Classical);
+        const SampledDataLoop loop_asp_0 = sampled_loop(LoopCase::NoDob);
+        // the disturbance of Fig. 7: corner calibrated on the as-printed no-DOB loop (as gen_fig7)
+        const std::vector<LoopCase> cases{LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical};
+        const double t_ss_paper = settling_time(cases, kSteadyBand, 2.0);
+        const double fc = calibrate_corner(kNoDobClaim, t_ss_paper);
+        // error window: the one of Fig. 7 (set by the as-printed loops). The reconstructed L_x has a
+        // finite DC gain (slope from 1 Hz, no integrator), so its disturbance-free step error does
+        // not enter a 0.1 nm band at all: its steady offset is measured and reported instead.
+        const double t_ss = t_ss_paper;
+        const auto step_offset = [&](const SampledDataLoop& l) {
+            Scenario s0;
+            s0.steps = static_cast<Index>(std::llround(2.0 / sample_time()));
+            const SimulationRecord rec0 = simulate_case(l, s0);
+            return std::abs(rec0.y(0, rec0.kept() - 1) - rec0.r(0, rec0.kept() - 1));
+        };
+        const double off_rec_b = step_offset(loop_rec_b), off_rec_0 = step_offset(loop_rec_0);
+        LowFrequencyDisturbance gen(disturbance_spec(fc));
+        const std::vector<double> dist = gen.generate();
+        Scenario sc;
+        sc.disturbance = &dist;
+        sc.steps = gen.samples();
+        const SimulationRecord s_rec_b = simulate_case(loop_rec_b, sc), s_rec_a = simulate_case(loop_rec_a, sc),
+                               s_rec_0 = simulate_case(loop_rec_0, sc), s_asp_b = simulate_case(loop_asp_b, sc),
+                               s_asp_0 = simulate_case(loop_asp_0, sc);
+        const double e_rec_b = max_tracking_error(s_rec_b, t_ss), e_rec_a = max_tracking_error(s_rec_a, t_ss),
+                     e_rec_0 = max_tracking_error(s_rec_0, t_ss), e_asp_b = max_tracking_error(s_asp_b, t_ss),
+                     e_asp_0 = max_tracking_error(s_asp_0, t_ss);
+        double rho_rec = 0.0;
+        for (const SampledDataLoop* l : {&loop_rec_b, &loop_rec_a, &loop_rec_0}) {
+            const VectorXcd ev = l->closed_loop().A.eigenvalues();
+            for (Index i = 0; i < ev.size(); ++i) rho_rec = std::max(rho_rec, std::abs(ev[i]));
+        }
+        // ------------------------------------------------------------ Fig. 9: mu and k_max
+        const Robust mu_rec = robust(K_rec_b);
+        const Robust mu_rec_a = robust(K_rec_a);
+        const Robust mu_asp = robust(dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical));
+        //! [recon_pipeline]
+        std::printf("tracking error [nm] (t >= %.4f s, corner %.4f Hz): reconstructed (b) %.4f (a) %.4f no DOB %.4f; "
+                    "as printed (b) %.4f no DOB %.4f\n",
+                    t_ss, fc, e_rec_b * 1e9, e_rec_a * 1e9, e_rec_0 * 1e9, e_asp_b * 1e9, e_asp_0 * 1e9);
+        std::printf("crossing w: recon %.4f, recon (a) %.4f, printed %.4f rad/s; worst delta recon (%.4f, %.4f)\n", mu_rec.crossing_w, mu_rec_a.crossing_w, mu_asp.crossing_w, mu_rec.ray.worst_delta(0), mu_rec.ray.worst_delta(1));
+        std::printf("mu (b): reconstructed upper %.5f lower %.5f k_max %.5f; reading (a) upper %.5f k_max %.5f; as printed upper %.5f lower %.5f k_max %.5f\n",
+                    mu_rec.sweep.peak_upper, mu_rec.sweep.peak_lower, mu_rec.ray.k_max, mu_rec_a.sweep.peak_upper,
+                    mu_rec_a.ray.k_max, mu_asp.sweep.peak_upper, mu_asp.sweep.peak_lower, mu_asp.ray.k_max);
+
+        // ------------------------------------------------------------ figure data
+        std::vector<double> fq;
+        for (int i = 0; i <= 1200; ++i) fq.push_back(std::pow(10.0, -1.0 + 5.0 * i / 1200.0));  // 0.1 Hz .. 10 kHz
+        const double fres = PlantParameters{}.wn / two_pi;
+        for (int i = 0; i <= 400; ++i) fq.push_back(fres * (0.8 + 0.4 * i / 400.0));  // resonance detail
+        std::sort(fq.begin(), fq.end());
+        const auto qp = mag_db(to_ss(q_printed_tf()), fq), qa = mag_db(q_filter(cs.Gx, pd.dob.K), fq),
+                   qr = mag_db(q_filter(cs.Gx, r.dob.K), fq);
+        std::string qd = "# f_Hz |Q| dB: printed Eq. (15), as-printed weights (ours), reconstructed weights (ours)\n";
+        for (std::size_t i = 0; i < fq.size(); ++i) qd += sig(fq[i], 10) + " " + f(qp[i], 6) + " " + f(qa[i], 6) + " " + f(qr[i], 6) + "\n";
+        ctx.write_data("recon_q.dat", qd);
+        const auto sa0 = mag_db(dob_output_sensitivity(cs.Gx, pd.x.K, nullptr, Fig3Reading::Classical), fq),
+                   sab = mag_db(dob_output_sensitivity(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical), fq),
+                   sr0 = mag_db(dob_output_sensitivity(cs.Gx, r.x.K, nullptr, Fig3Reading::Classical), fq),
+                   srb = mag_db(dob_output_sensitivity(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical), fq);
+        std::string sd = "# f_Hz |S| dB (reading (b)): as printed without DOB, as printed with DOB, reconstructed without DOB, reconstructed with DOB\n";
+        for (std::size_t i = 0; i < fq.size(); ++i)
+            sd += sig(fq[i], 10) + " " + f(sa0[i], 6) + " " + f(sab[i], 6) + " " + f(sr0[i], 6) + " " + f(srb[i], 6) + "\n";
+        ctx.write_data("recon_sens.dat", sd);
+        std::string st = "# t_s  y-r [nm] (1 ms decimation): as printed without DOB, as printed (b), reconstructed without DOB, reconstructed (b)\n";
+        for (Index k = 0; k < s_rec_b.kept(); k += 40)
+            st += f(s_rec_b.t[static_cast<std::size_t>(k)], 5) + " " + f((s_asp_0.y(0, k) - s_asp_0.r(0, k)) * 1e9, 5) + " " +
+                  f((s_asp_b.y(0, k) - s_asp_b.r(0, k)) * 1e9, 5) + " " + f((s_rec_0.y(0, k) - s_rec_0.r(0, k)) * 1e9, 5) + " " +
+                  f((s_rec_b.y(0, k) - s_rec_b.r(0, k)) * 1e9, 5) + "\n";
+        ctx.write_data("recon_step.dat", st);
+        ctx.write_data("recon_mu_printed.dat", mu_table("as-printed weights, reading (b)", mu_asp.sweep));
+        ctx.write_data("recon_mu_recon.dat", mu_table("reconstructed weights (ours), reading (b)", mu_rec.sweep));
+        j["pipeline"] = {{"corner_hz", fc},
+                         {"t_from_s", t_ss},
+                         {"step_offset_nm", {{"recon_b", off_rec_b * 1e9}, {"recon_nodob", off_rec_0 * 1e9}}},
+                         {"track_err_nm", {{"recon_b", e_rec_b * 1e9}, {"recon_a", e_rec_a * 1e9}, {"recon_nodob", e_rec_0 * 1e9},
+                                           {"printed_b", e_asp_b * 1e9}, {"printed_nodob", e_asp_0 * 1e9}}},
+                         {"sampled_loop_max_abs_eig_recon", rho_rec},
+                         {"mu", {{"recon_b", {{"upper", mu_rec.sweep.peak_upper}, {"lower", mu_rec.sweep.peak_lower},
+                                              {"w_peak", mu_rec.sweep.w_peak_upper}, {"k_max", mu_rec.ray.k_max}}},
+                                 {"recon_a", {{"upper", mu_rec_a.sweep.peak_upper}, {"lower", mu_rec_a.sweep.peak_lower},
+                                              {"k_max", mu_rec_a.ray.k_max}}},
+                                 {"printed_b", {{"upper", mu_asp.sweep.peak_upper}, {"lower", mu_asp.sweep.peak_lower},
+                                                {"k_max", mu_asp.ray.k_max}}}}}};
+        ctx.write_data("reconstructed.json", j.dump(2) + "\n");
+
+        // ------------------------------------------------------------ rows
+        const std::string window = "max|y - r| for t >= " + f(t_ss, 4) + " s, 10 s run at 40 kHz, disturbance corner " +
+                                   f(fc, 4) + " Hz calibrated on the as-printed no-DOB loop (as Fig. 7)";
+        const std::string strict_nm = "a strict bound stated in the text (less than 1 nm)";
+        ctx.claims.add({"recon_tracking_error", src + "; Sec. 4, Fig. 7",
+                        "steady-state tracking error with the reconstructed DOB, reading (b) of Fig. 3", "nm",
+                        kDobClaim * 1e9, e_rec_b * 1e9, 0.0, strict_nm, Comparison::AtMost, "paper",
+                        "not reproduced",
+                        "reconstructed: (b) " + f(e_rec_b * 1e9) + " nm, (a) " + f(e_rec_a * 1e9) + " nm, without DOB " +
+                            f(e_rec_0 * 1e9) + " nm; as printed: (b) " + f(e_asp_b * 1e9) + " nm, without DOB " +
+                            f(e_asp_0 * 1e9) + " nm; " + window + "; max |eig| of the reconstructed 40 kHz loops " +
+                            f(rho_rec, 9) + "; disturbance-free step offset after 2 s: reconstructed (b) " + f(off_rec_b * 1e9) +
+                            " nm, without DOB " + f(off_rec_0 * 1e9) + " nm (finite DC loop gain of the reconstructed L_x)"});
+        const std::string strict_mu = "the paper states a strict bound (SSV below 1), no rounding involved";
+        ctx.claims.add({"recon_mu_peak_upper", src + "; Sec. 4, Fig. 9",
+                        "peak of the mixed mu upper bound, reconstructed design, reading (b)", "", 1.0,
+                        mu_rec.sweep.peak_upper, 0.0, strict_mu, Comparison::AtMost, "paper",
+                        "reproduced",
+                        "reconstructed " + f(mu_rec.sweep.peak_upper, 5) + " at " + f(mu_rec.sweep.w_peak_upper, 2) +
+                            " rad/s (reading (a): " + f(mu_rec_a.sweep.peak_upper, 5) + "); as printed " +
+                            f(mu_asp.sweep.peak_upper, 5) + "; " + std::to_string(mu_rec.sweep.w.size()) + " frequencies"});
+        ctx.claims.add({"recon_mu_peak_lower", src + "; Sec. 4, Fig. 9",
+                        "peak of the certified mu lower bound, reconstructed design, reading (b)", "", 1.0,
+                        mu_rec.sweep.peak_lower, 0.0, strict_mu, Comparison::AtMost, "paper",
+                        "reproduced",
+                        "reconstructed " + f(mu_rec.sweep.peak_lower, 5) + " (reading (a): " + f(mu_rec_a.sweep.peak_lower, 5) +
+                            "); as printed " + f(mu_asp.sweep.peak_lower, 5)});
+        ctx.claims.add({"recon_rs_margin", src + "; Sec. 4, Fig. 9",
+                        "brute-force robust-stability margin k_max (box scale), reconstructed design, reading (b)", "", 1.0,
+                        mu_rec.ray.k_max, 0.0, "mu < 1 (strict) is equivalent to k_max > 1; k bisected to machine precision",
+                        Comparison::AtLeast, "paper", "reproduced",
+                        "k_max = " + f(mu_rec.ray.k_max, 5) + ": stable for |d(wn)/wn| < " +
+                            f(100.0 * kWnVariation * mu_rec.ray.k_max, 2) + " % and |d(zeta)/zeta| < " +
+                            f(100.0 * kZetaVariation * mu_rec.ray.k_max, 2) + " % (reading (a): " + f(mu_rec_a.ray.k_max, 5) +
+                            "); as printed k_max = " + f(mu_asp.ray.k_max, 5)});
+        for (auto [id, R, nm] : {std::tuple{"recon_mu_bracket", &mu_rec, "reading (b)"},
+                                 std::tuple{"recon_mu_bracket_inner", &mu_rec_a, "reading (a)"}}) {
+            const double ik = 1.0 / R->ray.k_max;
+            const double lo = R->sweep.peak_lower, hi = R->sweep.peak_upper;
+            // distance of 1/k_max outside [lower, upper]; 0 when inside
+            const double outside = std::max({0.0, lo - ik, ik - hi}) / ik;
+            ctx.claims.add({id, src + "; Fig. 9 (invariant)",
+                            std::string("relative distance of 1/k_max (brute force) outside [mu lower peak, mu upper peak], ") + nm,
+                            "", 0.0, outside, 1e-6,
+                            "k_max bisected to machine precision; eigenvalue sign decisions ~1e-9 relative (as the Fig. 9 brackets)",
+                            Comparison::AtMost, "invariant", "reproduced",
+                            "1/k_max = " + f(ik, 6) + " in [" + f(lo, 6) + ", " + f(hi, 6) + "]"});
+        }
     });
 }
