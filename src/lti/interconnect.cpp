@@ -233,18 +233,23 @@ MinrealResult minreal(const StateSpace& G, double rel_tol) {
     AB << G.A, G.B;
     const double tolc = rt * std::max(AB.norm(), 1e-300);
     auto [Qc, nc] = controllable_part(G.A, G.B, tolc);
-    MatrixXd A1 = (Qc.transpose() * G.A * Qc).topLeftCorner(nc, nc);
-    MatrixXd B1 = (Qc.transpose() * G.B).topRows(nc);
-    MatrixXd C1 = (G.C * Qc).leftCols(nc);
+    // When nothing is removed the realization is kept as it is: the staircase basis would only
+    // add rounding (it turns structural zeros such as C B = 0 of a relative-degree-3 Q-filter
+    // into ~1e-13, which transmission_zeros() then reports as spurious zeros near 1e10).
+    const bool keep_c = nc == n;
+    MatrixXd A1 = keep_c ? G.A : MatrixXd((Qc.transpose() * G.A * Qc).topLeftCorner(nc, nc));
+    MatrixXd B1 = keep_c ? G.B : MatrixXd((Qc.transpose() * G.B).topRows(nc));
+    MatrixXd C1 = keep_c ? G.C : MatrixXd((G.C * Qc).leftCols(nc));
     res.removed_uncontrollable = n - nc;
     // observability by duality
     MatrixXd AC(nc + G.ny(), nc);
     AC << A1, C1;
     const double tolo = rt * std::max(AC.norm(), 1e-300);
     auto [Qo, no] = controllable_part(A1.transpose(), C1.transpose(), tolo);
-    MatrixXd A2 = (Qo.transpose() * A1 * Qo).topLeftCorner(no, no);
-    MatrixXd B2 = (Qo.transpose() * B1).topRows(no);
-    MatrixXd C2 = (C1 * Qo).leftCols(no);
+    const bool keep_o = no == nc;
+    MatrixXd A2 = keep_o ? A1 : MatrixXd((Qo.transpose() * A1 * Qo).topLeftCorner(no, no));
+    MatrixXd B2 = keep_o ? B1 : MatrixXd((Qo.transpose() * B1).topRows(no));
+    MatrixXd C2 = keep_o ? C1 : MatrixXd((C1 * Qo).leftCols(no));
     res.removed_unobservable = nc - no;
     res.sys = StateSpace(A2, B2, C2, G.D, G.Ts);
     return res;

@@ -13,9 +13,12 @@ StateSpace q_filter(const StateSpace& G, const StateSpace& K_dob) {
         throw InvalidArgument("q_filter: K_DOB must be " + std::to_string(G.nu()) + "x" + std::to_string(G.ny()));
     const StateSpace KG = series(G, K_dob);  // K G
     const Index m = G.nu();
-    // (I − KG)⁻¹ = feedback(I, KG, +);  Q = −KG (I − KG)⁻¹
-    const StateSpace Sin = feedback(StateSpace::gain(MatrixXd::Identity(m, m), G.Ts), KG, FeedbackSign::Positive);
-    return negate(series(Sin, KG));
+    // One copy of K G: feedback(KG, I, +) = (I − KG)⁻¹ KG (the static gain I in the feedback
+    // path adds no state), and (I − KG)⁻¹ KG = KG (I − KG)⁻¹ (push-through), so
+    // Q = −feedback(KG, I, +) = −KG (I − KG)⁻¹ with the order of K G. Its D term is
+    // −(I − D_KG)⁻¹ D_KG, exactly 0 when K G is strictly proper (no I − I cancellation, as
+    // the equivalent form Q = I − (I − KG)⁻¹ would have).
+    return negate(feedback(KG, StateSpace::gain(MatrixXd::Identity(m, m), G.Ts), FeedbackSign::Positive));
 }
 //! [q_filter]
 

@@ -20,8 +20,12 @@
 namespace dobshape {
 
 /// Eq. (10) (SISO) and Eq. (9) for square MIMO plants, in state space:
-/// Q = −K G (I − K G)⁻¹. Eq. (9), Q = K (K − Ñ⁻¹M̃)⁻¹, reduces to this since Ñ⁻¹M̃ = G⁻¹;
-/// the returned realization is not minimal (order of K plus order of G).
+/// Q = −K G (I − K G)⁻¹. Eq. (9), Q = K (K − Ñ⁻¹M̃)⁻¹, reduces to this since Ñ⁻¹M̃ = G⁻¹:
+/// K (K − G⁻¹)⁻¹ = K G (K G − I)⁻¹.
+/// Realized as −(I − K G)⁻¹ K G (a single copy of the series K G closed through a static I):
+/// order nx(K) + nx(G), which is minimal when K G is; callers wanting the minimal order apply
+/// minreal(). (An earlier realization formed K G twice, doubling the order before minreal.)
+/// Cost: one series and one feedback interconnection, O((nx(K) + nx(G))²) memory.
 /// \throws InvalidArgument for non-square or mismatched systems; NumericalFailure if the
 ///         loop is ill-posed.
 StateSpace q_filter(const StateSpace& G, const StateSpace& K_dob);
