@@ -6,6 +6,13 @@
 // data/baseline.json and to the notes; the ledger rows are invariants of the construction:
 // baseline_q_dc_gain, baseline_q_relative_degree, baseline_q_cutoff_hz,
 // baseline_closed_loop_stable, baseline_sensitivity_identity.
+//
+// Time domain, under the conditions of Figs. 6/7 (baseline_time_study(): same disturbance,
+// 40 kHz, discretization and steady-state window as gen_fig7): data baseline_step.dat,
+// baseline_steady.dat, baseline_time.json, baseline_sensitivity.dat (figures/baseline_*.gp);
+// invariant rows baseline_sd_loop_stable, baseline_settled_in_window, baseline_track_err_nm
+// (the 40 kHz error against the continuous loop; its note compares it with no DOB and the
+// loop-shaping DOB), baseline_sd_vs_ct.
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -20,6 +27,7 @@
 #include "generator.hpp"
 #include "synthesis/classical_dob.hpp"
 #include "synthesis/loop_shaping.hpp"
+#include "time_study.hpp"
 
 using namespace dobshape;
 using namespace dobshape::paper;
@@ -116,5 +124,115 @@ int main(int argc, char** argv) {
                         "1 - Q_c from its exact coefficients; the loop holds a defective (triple) hidden mode at -1/tau "
                         "(zeros of (1 - Q)^-1 cancelling poles of Q P_n^-1), sensitivity eps^(1/3) ~ 6e-6: 1e-5",
                         Comparison::AtMost, "invariant", "reproduced", "measured " + f(worst, 3)});
+
+        // --- sensitivities side by side (figures/baseline_sensitivity.gp) ---------------------
+        {
+            std::string dat = "# |S(jw)| d_out -> y [dB], nominal plant G_x, same K_x in every loop\n# f_Hz";
+            std::vector<FrequencyResponse> frs;
+            for (const LoopNumbers& L : b.loops) {
+                frs.emplace_back(L.S);
+                std::string col = L.name;
+                for (char& ch : col)
+                    if (ch == ' ' || ch == ',' || ch == '(' || ch == ')') ch = '_';
+                dat += " " + col;
+            }
+            dat += "\n";
+            for (double fhz : logspace(-1.0, 4.0, 501)) {
+                char line[64];
+                std::snprintf(line, sizeof line, "%.6g", fhz);
+                dat += line;
+                for (const FrequencyResponse& fr : frs) {
+                    std::snprintf(line, sizeof line, " %.6f", db(std::abs(fr.at(2.0 * std::numbers::pi * fhz)(0, 0))));
+                    dat += line;
+                }
+                dat += "\n";
+            }
+            ctx.write_data("baseline_sensitivity.dat", dat);
+        }
+
+        // --- time domain under the conditions of Figs. 6/7 -----------------------------------
+        const BaselineTimeStudy ts = baseline_time_study(cl.controller);
+        std::printf("time study: steady state from t = %.4f s, corner %.4f Hz (as gen_fig7)\n", ts.t_steady, ts.corner_hz);
+        nlohmann::json jt;
+        jt["steady_state_from_s"] = ts.t_steady;
+        jt["corner_hz"] = ts.corner_hz;
+        jt["disturbance_seed"] = kDisturbanceSeed;
+        for (const BaselineTimeLoop& L : ts.loops) {
+            std::printf("%-32s order %3ld  max|eig| %.9f  settle %.4f s  err %.4f nm (continuous %.4f nm)  |y_sd - y_ct| "
+                        "%.3g nm (bound %.3g)\n",
+                        L.name.c_str(), static_cast<long>(L.controller_order), L.rho, L.settle_s, L.err * 1e9,
+                        L.err_ct * 1e9, L.agree * 1e9, L.agree_tol * 1e9);
+            jt["loops"].push_back({{"name", L.name},
+                                   {"discrete_controller_order", L.controller_order},
+                                   {"closed_loop_max_abs_eig", L.rho},
+                                   {"settling_time_s", L.settle_s},
+                                   {"steady_error_nm", L.err * 1e9},
+                                   {"steady_error_continuous_nm", L.err_ct * 1e9},
+                                   {"sd_vs_ct_nm", L.agree * 1e9},
+                                   {"sd_vs_ct_bound_nm", L.agree_tol * 1e9}});
+        }
+        ctx.write_data("baseline_time.json", jt.dump(2) + "\n");
+        const BaselineTimeLoop& t_nod = ts.loops[0];
+        const BaselineTimeLoop& t_lsb = ts.loops[1];
+        const BaselineTimeLoop& t_lsa = ts.loops[2];
+        const BaselineTimeLoop& t_cl = ts.loops[3];
+        {
+            std::string a = "# one-track step (100 nm) with the Fig. 6 disturbance (corner " + fixed(ts.corner_hz, 4) +
+                            " Hz), 40 kHz sampled-data loops\n# t_s r_nm y_nodob_nm y_ls_b_nm y_ls_a_nm y_classical_nm d_nm\n";
+            for (Index k = 0; k < t_nod.sd.kept(); k += (k < 2000 ? 1 : 100)) {
+                char line[200];
+                std::snprintf(line, sizeof line, "%.6f %.4f %.6f %.6f %.6f %.6f %.6f\n", t_nod.sd.t[static_cast<std::size_t>(k)],
+                              t_nod.sd.r(0, k) * 1e9, t_nod.sd.y(0, k) * 1e9, t_lsb.sd.y(0, k) * 1e9, t_lsa.sd.y(0, k) * 1e9,
+                              t_cl.sd.y(0, k) * 1e9, t_nod.sd.d(0, k) * 1e9);
+                a += line;
+            }
+            ctx.write_data("baseline_step.dat", a);
+            std::string e = "# steady-state error y - r [nm] for t >= " + fixed(ts.t_steady, 4) +
+                            " s (every 20th sample)\n# t_s e_nodob_nm e_ls_b_nm e_ls_a_nm e_classical_nm\n";
+            for (Index k = 0; k < t_nod.sd.kept(); k += 20) {
+                if (t_nod.sd.t[static_cast<std::size_t>(k)] < ts.t_steady) continue;
+                auto err = [&](const SimulationRecord& r) { return (r.y(0, k) - r.r(0, k)) * 1e9; };
+                char line[200];
+                std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f\n", t_nod.sd.t[static_cast<std::size_t>(k)],
+                              err(t_nod.sd), err(t_lsb.sd), err(t_lsa.sd), err(t_cl.sd));
+                e += line;
+            }
+            ctx.write_data("baseline_steady.dat", e);
+        }
+        const std::string tsum = "steady-state max|y - r| for t >= " + fixed(ts.t_steady, 4) + " s (window of Fig. 7), corner " +
+                                 fixed(ts.corner_hz, 4) + " Hz: no DOB " + fixed(t_nod.err * 1e9, 3) + " nm, loop-shaping (b) " +
+                                 fixed(t_lsb.err * 1e9, 3) + " nm, (a) " + fixed(t_lsa.err * 1e9, 3) + " nm, classical " +
+                                 fixed(t_cl.err * 1e9, 3) + " nm (continuous loop " + fixed(t_cl.err_ct * 1e9, 3) +
+                                 " nm); classical settles into 0.1 nm at " + fixed(t_cl.settle_s, 4) + " s";
+        ctx.claims.add({"baseline_sd_loop_stable", "baseline, Sec. 4 conditions",
+                        "max |eig| of the 40 kHz classical DOB loop (ZOH plant, residualized+Tustin controller)", "", 1.0,
+                        t_cl.rho, 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "reproduced",
+                        "max |eig| = " + fixed(t_cl.rho, 9) + "; discrete controller order " +
+                            std::to_string(t_cl.controller_order)});
+        ctx.claims.add({"baseline_settled_in_window", "baseline, Sec. 4 conditions",
+                        "disturbance-free settling time of the classical loop into 0.1 nm vs the start of the Fig. 7 "
+                        "window (the window must not contain its step transient)",
+                        "s", ts.t_steady, t_cl.settle_s, 0.0, "a time ordering: no tolerance", Comparison::AtMost,
+                        "invariant", "reproduced", tsum});
+        // The classical loop's error in the Fig. 7 window, checked against the same loop in
+        // continuous time: |max|e_sd| − max|e_ct|| <= max|y_sd − y_ct| <= the sampling bound.
+        // (Orderings against the other loops are not invariants — |1 − Q_c| exceeds 1 near the
+        // cut-off — so they are measured in the note, not asserted.)
+        ctx.claims.add({"baseline_track_err_nm", "baseline, Sec. 4 conditions",
+                        "steady-state tracking error of the classical DOB loop at 40 kHz (paper column: the same loop "
+                        "in continuous time, not a printed number)",
+                        "nm", t_cl.err_ct * 1e9, t_cl.err * 1e9, t_cl.agree_tol * 1e9,
+                        "first-order sampling effect as in gen_fig7 (bounds max|y_sd - y_ct|, hence the difference of "
+                        "the two maxima): 2 max_k|y[k+1]-y[k]| of the continuous run",
+                        Comparison::Within, "invariant", "reproduced",
+                        tsum + "; classical minus loop-shaping (b): " + fixed((t_cl.err - t_lsb.err) * 1e9, 3) +
+                            " nm, classical minus no DOB: " + fixed((t_cl.err - t_nod.err) * 1e9, 3) + " nm"});
+        ctx.claims.add({"baseline_sd_vs_ct", "baseline, Sec. 4 conditions",
+                        "max |y_sampled - y_continuous| of the classical DOB loop over the 10 s run", "nm", 0.0,
+                        t_cl.agree * 1e9, t_cl.agree_tol * 1e9,
+                        "first-order sampling effect as in gen_fig7: half a sample of lag times the sensitivity peak "
+                        "(<= 2) = 2 max_k|y[k+1]-y[k]| of the continuous run",
+                        Comparison::Within, "invariant", "reproduced",
+                        "agreement " + sig(t_cl.agree * 1e9, 3) + " nm vs bound " + sig(t_cl.agree_tol * 1e9, 3) + " nm"});
     });
 }

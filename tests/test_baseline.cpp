@@ -19,6 +19,7 @@
 #include "design.hpp"
 #include "synthesis/classical_dob.hpp"
 #include "synthesis/dob.hpp"
+#include "time_study.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
@@ -107,4 +108,27 @@ TEST_CASE("dobshape report: classical baseline table for a SISO spec", "[baselin
     CHECK(md.find("| -3 dB frequency [Hz] |") != std::string::npos);
     CHECK(md.find("Not applicable") == std::string::npos);
     fs::remove_all(out);
+}
+
+TEST_CASE("classical DOB at 40 kHz: stable sampled-data loop, the step settles, zero steady error", "[baseline][time]") {
+    const auto& cs = paper::case_study();
+    const auto& pd = paper::paper_design();
+    const double tau = binomial_q_tau_for_cutoff(paper::kBaselineOrder, paper::kBaselineRelDegree, paper::kBaselineCutoffHz);
+    const StateSpace C = classical_dob_controller(to_zpk(paper::plant_tf()),
+                                                  binomial_q_zpk(paper::kBaselineOrder, paper::kBaselineRelDegree, tau), pd.x.K);
+    const paper::DiscreteController dc = paper::discrete_controller(C);
+    const SampledDataLoop loop(cs.Gx, dc.K);
+    const double rho = loop.closed_loop().poles().cwiseAbs().maxCoeff();
+    CHECK(rho < 1.0);  // strict stability: no tolerance
+    // disturbance-free one-track step over 0.5 s: the loop has integral action through 1 − Q
+    // (a double zero at s = 0), so the error decays; it must enter the 0.1 nm band of Fig. 7(b)
+    // well before the end of the run (settling_time throws if it never does).
+    const double t_settle = paper::settling_time(loop, paper::kSteadyBand, 0.5);
+    CHECK(t_settle > 0.0);
+    CHECK(t_settle < 0.4);
+    // the same loop through the LoopCase path gives the same settling time for K_x alone
+    // (one definition of the discretization and of the settling time)
+    const SampledDataLoop nodob(cs.Gx, paper::discrete_controller(paper::continuous_controller(paper::LoopCase::NoDob)).K);
+    CHECK(paper::settling_time(nodob, paper::kSteadyBand, 0.5) ==
+          paper::settling_time({paper::LoopCase::NoDob}, paper::kSteadyBand, 0.5));
 }

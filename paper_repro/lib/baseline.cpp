@@ -15,6 +15,7 @@
 #include "robust/uncertainty.hpp"
 #include "synthesis/classical_dob.hpp"
 #include "synthesis/dob.hpp"
+#include "time_study.hpp"
 
 namespace dobshape::paper {
 
@@ -81,6 +82,47 @@ BaselineComparison baseline_comparison(bool with_rs, int n_rays) {
     add("loop-shaping DOB, reading (b)", dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical));
     add("loop-shaping DOB, reading (a)", dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::InnerLoop));
     return b;
+}
+
+BaselineTimeStudy baseline_time_study(const StateSpace& classical_controller) {
+    const CaseStudy& cs = case_study();
+    BaselineTimeStudy ts;
+    const std::vector<LoopCase> fig7{LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical};
+    ts.t_steady = settling_time(fig7, kSteadyBand, 2.0);  // as gen_fig7
+    ts.corner_hz = calibrate_corner(kNoDobClaim, ts.t_steady);
+    LowFrequencyDisturbance gen(disturbance_spec(ts.corner_hz));
+    ts.d = gen.generate();
+    Scenario sc;
+    sc.disturbance = &ts.d;
+    sc.steps = gen.samples();
+
+    auto run = [&](const std::string& name, const StateSpace& Kc) {
+        BaselineTimeLoop L;
+        L.name = name;
+        const DiscreteController dc = discrete_controller(Kc);
+        L.controller_order = dc.K.nx();
+        const SampledDataLoop loop(cs.Gx, dc.K);
+        L.rho = loop.closed_loop().poles().cwiseAbs().maxCoeff();
+        if (!(L.rho < 1.0)) throw NumericalFailure(name + ": the 40 kHz closed loop is unstable");
+        L.settle_s = settling_time(loop, kSteadyBand, 2.0);
+        L.sd = simulate_case(loop, sc);
+        const StateSpace cl = dob_closed_loop(cs.Gx, Kc);
+        L.ct = simulate_continuous_loop(cl, 1, sample_time(), sc.steps, scenario_inputs(sc));
+        L.err = max_tracking_error(L.sd, ts.t_steady);
+        L.err_ct = max_tracking_error(L.ct, ts.t_steady);
+        // the bound of gen_fig7: half a sample of lag times the sensitivity peak (<= 2, the
+        // 6 dB specification of Sec. 4), |y_sd − y_ct| <= 2 max_k |y_ct[k+1] − y_ct[k]|
+        double dy = 0.0;
+        for (Index j = 0; j < L.sd.kept(); ++j) L.agree = std::max(L.agree, std::abs(L.sd.y(0, j) - L.ct.y(0, j)));
+        for (Index j = 0; j + 1 < L.ct.kept(); ++j) dy = std::max(dy, std::abs(L.ct.y(0, j + 1) - L.ct.y(0, j)));
+        L.agree_tol = 2.0 * dy;
+        ts.loops.push_back(std::move(L));
+    };
+    run("K_x alone", continuous_controller(LoopCase::NoDob));
+    run("loop-shaping DOB, reading (b)", continuous_controller(LoopCase::Classical));
+    run("loop-shaping DOB, reading (a)", continuous_controller(LoopCase::InnerLoop));
+    run("classical DOB (binomial Q)", classical_controller);
+    return ts;
 }
 
 }  // namespace dobshape::paper

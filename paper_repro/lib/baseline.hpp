@@ -14,6 +14,7 @@
 
 #include "lti/state_space.hpp"
 #include "lti/transfer_function.hpp"
+#include "sim/sampled_data.hpp"
 
 namespace dobshape::paper {
 
@@ -44,5 +45,34 @@ struct BaselineComparison {
 
 /// Computes the comparison (with the robust-stability margins when \p with_rs).
 BaselineComparison baseline_comparison(bool with_rs = true, int n_rays = 48);
+
+/// The time-domain side of the comparison, under the conditions of Figs. 6/7 (time_study.hpp):
+/// the same 40 kHz sample rate, the same controller discretization (residualize the modes
+/// above Nyquist, then Tustin), the same one-track step and the same disturbance (its corner
+/// calibrated on the no-DOB loop to the 13 nm of Sec. 4, seed kDisturbanceSeed), the same
+/// steady-state window t ≥ t_steady (settling_time() of the three Fig. 7 loops). The classical
+/// DOB loop enters only as one more controller; it does not move the window or the
+/// calibration, so the three Fig. 7 numbers are those of gen_fig7.
+struct BaselineTimeLoop {
+    std::string name;
+    SimulationRecord sd;          ///< the 40 kHz sampled-data run
+    SimulationRecord ct;          ///< the continuous loop on the same inputs (cross-check)
+    double rho = 0.0;             ///< max |eig| of the discrete closed loop
+    double settle_s = 0.0;        ///< own disturbance-free settling time into kSteadyBand
+    double err = 0.0, err_ct = 0.0;     ///< max |y − r| for t ≥ t_steady [m]
+    double agree = 0.0, agree_tol = 0.0;  ///< max |y_sd − y_ct| and its first-order bound [m]
+    Index controller_order = 0;   ///< discrete controller order
+};
+struct BaselineTimeStudy {
+    double t_steady = 0.0;        ///< start of the steady-state window [s]
+    double corner_hz = 0.0;       ///< calibrated disturbance corner [Hz]
+    std::vector<double> d;        ///< the disturbance realization [m]
+    std::vector<BaselineTimeLoop> loops;  ///< no DOB, loop-shaping (b), loop-shaping (a), classical
+};
+
+/// Runs the time study. \p classical_controller is the continuous classical DOB controller
+/// (BaselineComparison::loops[1].controller). Cost: one calibration (≈ 30 runs of 4e5 samples
+/// of the no-DOB loop) plus eight runs; about a second.
+BaselineTimeStudy baseline_time_study(const StateSpace& classical_controller);
 
 }  // namespace dobshape::paper

@@ -48,7 +48,10 @@ const StateSpace& continuous_controller(LoopCase c) {
 }
 
 DiscreteController discrete_controller(LoopCase c, ControllerDiscretization m) {
-    const StateSpace& K = continuous_controller(c);
+    return discrete_controller(continuous_controller(c), m);
+}
+
+DiscreteController discrete_controller(const StateSpace& K, ControllerDiscretization m) {
     const double Ts = sample_time();
     DiscreteController d;
     switch (m) {
@@ -95,19 +98,21 @@ double max_tracking_error(const SimulationRecord& rec, double t_from) {
     return e;
 }
 
-double settling_time(const std::vector<LoopCase>& cases, double band, double horizon_s) {
+double settling_time(const SampledDataLoop& loop, double band, double horizon_s) {
     Scenario s;
     s.steps = static_cast<Index>(std::llround(horizon_s / sample_time()));
+    const SimulationRecord rec = simulate_case(loop, s);
+    for (Index j = rec.kept() - 1; j >= 0; --j)
+        if (std::abs(rec.y(0, j) - rec.r(0, j)) > band) {
+            if (j == rec.kept() - 1) throw NumericalFailure("settling_time: the step error never enters the band");
+            return rec.t[static_cast<std::size_t>(j + 1)];
+        }
+    return 0.0;
+}
+
+double settling_time(const std::vector<LoopCase>& cases, double band, double horizon_s) {
     double t_settle = 0.0;
-    for (LoopCase c : cases) {
-        const SimulationRecord rec = simulate_case(sampled_loop(c), s);
-        for (Index j = rec.kept() - 1; j >= 0; --j)
-            if (std::abs(rec.y(0, j) - rec.r(0, j)) > band) {
-                if (j == rec.kept() - 1) throw NumericalFailure("settling_time: the step error never enters the band");
-                t_settle = std::max(t_settle, rec.t[static_cast<std::size_t>(j + 1)]);
-                break;
-            }
-    }
+    for (LoopCase c : cases) t_settle = std::max(t_settle, settling_time(sampled_loop(c), band, horizon_s));
     return t_settle;
 }
 

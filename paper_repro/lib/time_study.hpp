@@ -47,6 +47,10 @@ struct DiscreteController {
 };
 /// The controller at 40 kHz by the chosen method.
 DiscreteController discrete_controller(LoopCase c, ControllerDiscretization m = ControllerDiscretization::ResidualizeTustin);
+/// The same for any continuous controller [r; y] → u (e.g. the classical DOB baseline), so
+/// that every loop of the time study is brought to 40 kHz by one definition.
+DiscreteController discrete_controller(const StateSpace& K_continuous,
+                                       ControllerDiscretization m = ControllerDiscretization::ResidualizeTustin);
 
 /// The sampled-data loop of the case (plant G_x of Eq. (11) under ZOH).
 SampledDataLoop sampled_loop(LoopCase c, ControllerDiscretization m = ControllerDiscretization::ResidualizeTustin);
@@ -72,6 +76,8 @@ double max_tracking_error(const SimulationRecord& rec, double t_from);
 /// Start of the "steady state" of Fig. 7(b): the first time after which the disturbance-free
 /// step error stays below `band` for every listed case (computed from their simulations).
 double settling_time(const std::vector<LoopCase>& cases, double band, double horizon_s);
+/// The same for one sampled-data loop.
+double settling_time(const SampledDataLoop& loop, double band, double horizon_s);
 
 /// Sec. 4: without DOB the error has "a maximum at 13nm" (the calibration target) [m].
 inline constexpr double kNoDobClaim = 13e-9;
