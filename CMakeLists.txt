@@ -102,5 +102,14 @@ target_compile_definitions(dobshape_bench PRIVATE DOBSHAPE_CLI_PATH="$<TARGET_FI
                            DOBSHAPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 add_dependencies(dobshape_tests dobshape_cli)
 add_dependencies(dobshape_bench dobshape_cli)
+# Installed with the project: the CLI, the library and its headers (include/dobshape/<concept>/,
+# used as -I<prefix>/include/dobshape; Eigen and nlohmann-json come from the system).
 install(TARGETS dobshape_cli RUNTIME DESTINATION bin)
+install(TARGETS dobshape ARCHIVE DESTINATION lib)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/src/ DESTINATION include/dobshape FILES_MATCHING PATTERN "*.hpp")
+# The installed tree on its own: install into a scratch prefix under the build tree, run the CLI
+# from there (tests/install/install_check.cmake).
+add_test(NAME install_check
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -DPREFIX=${CMAKE_BINARY_DIR}/install-check -P ${CMAKE_SOURCE_DIR}/tests/install/install_check.cmake)
 # --- end command line tool (issue 7) -----------------------------------------------

@@ -132,10 +132,24 @@ docs-check: docs
 
 # --- sanitizers (issue 7) ----------------------------------------------------------
 # make sanitize: the test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+# -O1 -g1 instead of RelWithDebInfo's -O2 -g: the usual ASan setting (readable stacks, line
+# tables only), and it roughly halves the compile time of the Eigen-heavy sources.
+# UBSan findings are fatal (-fno-sanitize-recover=all in CMakeLists.txt), so a finding fails
+# its test.
 ASAN_BUILD ?= build-asan
 .PHONY: sanitize
 sanitize:
-	$(CMAKE) -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDOBSHAPE_SANITIZE=ON $(CMAKE_FLAGS)
+	$(CMAKE) -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
+	    -DDOBSHAPE_SANITIZE=ON $(CMAKE_FLAGS)
 	$(CMAKE) --build $(ASAN_BUILD) -j$(JOBS) --target dobshape_tests dobshape_cli
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS)
 # --- end sanitizers (issue 7) ------------------------------------------------------
+
+# --- install check (issue 7) ----------------------------------------------------------
+# make install-check: `cmake --install` into $(BUILD)/install-check, then the installed CLI runs
+# --help and `design paper_repro/paper_spec.json` from there (CTest test install_check, also
+# part of make test).
+.PHONY: install-check
+install-check: build
+	ctest --test-dir $(BUILD) --output-on-failure -R '^install_check$$'
+# --- end install check (issue 7) ------------------------------------------------------
