@@ -255,4 +255,42 @@ TEST_CASE("mu bounds bracket the brute-force margin of the paper's DOB loop", "[
     // the lower bound is exhaustive for two real parameters: equal to 1/k_max up to the
     // grid/golden-section resolution of the peak frequency (1e-3 relative)
     CHECK(sw.peak_lower == Approx(ik).epsilon(1e-3));
+    // the previous algorithm (exhaustive scan at every frequency, upper bound minimized
+    // everywhere) gives the same peaks: lower to the refinement accuracy of the crossings
+    // (1e-9), upper to the stopping gap of the optimization (both within gap_tol = 1e-4 of
+    // the lower bound at the peak: 2e-4)
+    MuOptions old;
+    old.exhaustive_lower = true;
+    old.upper_floor_rel = 0.0;
+    const MuSweep so = mu_sweep(M, s, mu_frequency_grid(M, 1.0, 4.0, 60, 0.05, 60), old);
+    INFO("exhaustive: lower peak " << so.peak_lower << ", upper peak " << so.peak_upper);
+    CHECK(sw.peak_lower == Approx(so.peak_lower).epsilon(1e-9));
+    CHECK(sw.peak_upper == Approx(so.peak_upper).epsilon(2e-4));
+}
+
+TEST_CASE("power-iteration lower bound agrees with the exhaustive boundary scan on the paper's loop", "[mu]") {
+    const auto& cs = paper::case_study();
+    const auto& pd = paper::paper_design();
+    const paper::PlantParameters p0;
+    const UncertainPlant up = second_order_parametric_lft({p0.k, p0.wn, p0.zeta, paper::kWnVariation, paper::kZetaVariation});
+    const StateSpace M = uncertain_closed_loop(up, dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical));
+    const BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
+    const FrequencyResponse fr(M);
+    MuOptions ex;
+    ex.exhaustive_lower = true;
+    const MuLowerBound* prev = nullptr;
+    MuLowerBound last;
+    for (double w : {30.0, 300.0, 470.0, 481.6, 495.0, 700.0, 2000.0, 5e4}) {
+        const MatrixXcd Mw = fr.at(w);
+        const MuLowerBound a = mu_lower(Mw, s, MuOptions{}, prev);
+        const MuLowerBound b = mu_lower(Mw, s, ex);
+        INFO("w = " << w << ": default " << a.bound << " (converged " << a.converged << ", fallback " << a.fallback
+                    << "), exhaustive " << b.bound);
+        check_lower_certificate(Mw, s, a);
+        check_lower_certificate(Mw, s, b);
+        // both refine the same crossings to machine precision (regula falsi on Im λ): 1e-9 relative
+        CHECK(a.bound == Approx(b.bound).epsilon(1e-9));
+        last = a;
+        prev = &last;
+    }
 }

@@ -100,8 +100,9 @@ struct MuOptions {
     bool exhaustive_lower = false;
     /// mu_sweep only: stop the upper-bound optimization at a frequency once the bound is below
     /// upper_floor_rel × (the largest lower bound of the sweep); such points keep a valid but
-    /// not minimized certificate. 0 minimizes everywhere.
-    double upper_floor_rel = 0.0;
+    /// not minimized certificate (the peak, all that a robust-stability test reads, is
+    /// unaffected; about 3x fewer BFGS steps on the Fig. 9 sweep). 0 minimizes everywhere.
+    double upper_floor_rel = 1e-3;
     unsigned seed = 1;
 };
 
