@@ -1,6 +1,8 @@
 // gen_claims_text: the checkable qualitative statements of Secs. 1, 2 and 5 that no figure
 // generator covers, each computed from our results:
 //  - Sec. 1 "the Q-filter's (low pass filter)": the gain of Q a decade above its cut-off;
+//  - Sec. 1 "DOB may cause poor robustness ... because of an increased peak of the sensitivity
+//    function": the classical binomial-Q DOB of baseline.hpp against K_x alone;
 //  - Sec. 1/Sec. 5 "disturbances to the MEMS stage are reduced by the proposed DOB": the
 //    Fig. 7 tracking error with the DOB relative to without (40 kHz, calibrated disturbance);
 //  - Sec. 2.1 Eq. (1) G = M̃⁻¹Ñ and App. A "[M̃ Ñ] is a co-inner function" on a frequency grid;
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "analysis/freqresp.hpp"
+#include "baseline.hpp"
 #include "design.hpp"
 #include "generator.hpp"
 #include "lti/interconnect.hpp"
@@ -153,6 +156,23 @@ int main(int argc, char** argv) {
                             "reproduced",
                             "radius " + f(c.radius) + " (gamma = " + f(d->gamma) + "); worst abscissa " + f(c.worst_abscissa, 4) +
                                 " rad/s: a sample of the allowed set (constant perturbations), not a proof"});
+        }
+
+        // ---------------------------------------------------------------- a classical DOB raises the S peak
+        {
+            const BaselineComparison bc = baseline_comparison(false);
+            const LoopNumbers& none = bc.loops.at(0);
+            const LoopNumbers& classical = bc.loops.at(1);
+            const double rise_db = 20.0 * std::log10(classical.s_peak / none.s_peak);
+            std::string others;
+            for (std::size_t i = 2; i < bc.loops.size(); ++i)
+                others += "; " + bc.loops[i].name + " " + f(20.0 * std::log10(bc.loops[i].s_peak), 2) + " dB";
+            ctx.claims.add({"text_classical_dob_raises_s_peak", "Sec. 1 (\"DOB may cause poor robustness ... increased peak of the sensitivity function\")",
+                            "rise of the output-sensitivity peak caused by a classical DOB (binomial Q, 50 Hz, baseline.hpp) over K_x alone",
+                            "dB", 0.0, rise_db, 0.0, "a strict qualitative statement (increased: rise above 0 dB), no rounding",
+                            Comparison::AtLeast, "paper", "reproduced",
+                            "peak |S|: " + none.name + " " + f(20.0 * std::log10(none.s_peak), 2) + " dB, " + classical.name + " " +
+                                f(20.0 * std::log10(classical.s_peak), 2) + " dB (rise " + f(rise_db, 2) + " dB)" + others});
         }
         ctx.write_data("claims_text.json", j.dump(2) + "\n");
     });
