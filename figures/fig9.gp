@@ -10,7 +10,9 @@ set format x "10^{%T}"
 set xlabel "frequency [Hz]"
 set ylabel "{/Symbol m} (real parametric uncertainty)"
 set xrange [10:3000]
-set yrange [1e-4:20]
+# upper bounds more than three decades below a sweep's peak are valid but not minimized
+# (MuOptions::upper_floor_rel = 1e-3), so the plot starts at 1e-3
+set yrange [1e-3:20]
 set key top right font ",8"
 set title "Fig. 9: SSV for robust stability"
 plot dat('fig9_dob.dat')   u 1:3 w l ls 1 t "upper bound, with DOB (reading b)", \

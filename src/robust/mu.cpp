@@ -892,9 +892,16 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
     }
     floor *= o.upper_floor_rel;
     // pass 2: upper bounds, warm-started from the previous frequency's certificates
+    // the complex D bound stops at the gap to a lower bound of the complexified problem
+    // (power iteration, certified by rotating Δ), warm-started along the sweep as well
+    const BlockStructure sc = s.complexified();
+    MuLowerBound lc_prev;
     auto upper_at = [&](const MatrixXcd& Mk, MuBounds& b, const MuBounds* prev) {
         const double target = std::max(b.lower.bound, floor);
-        b.upper_complex = mu_upper_complex(Mk, s, o, prev ? &prev->upper_complex : nullptr);
+        const MuLowerBound lc = mu_lower(Mk, sc, o, lc_prev.power_b.size() ? &lc_prev : nullptr);
+        lc_prev = lc;
+        b.upper_complex = upper_impl(Mk, sc, false, o, prev ? &prev->upper_complex : nullptr, std::max(lc.bound, floor));
+        b.upper_complex.G = MatrixXcd::Zero(s.dim(), s.dim());
         const MuUpperBound* warm = &b.upper_complex;
         if (prev) {
             // the better of the previous frequency's mixed certificate and this complex one

@@ -18,20 +18,42 @@
 ///    exactly. With G = 0 and every block treated as complex the same routine gives the
 ///    complex D-scaling bound min σ̄(D^½ M D^-½), started from Osborne balancing.
 ///  - Lower bound: μ(M) = max over the unit ball of 𝚫 of the real spectral radius ρ_R(MΔ)
-///    (Young–Doyle). A power iteration on the alignment conditions (Packard–Doyle, Young–Doyle:
-///    Δ ← the structured Δ aligning the left and right eigenvectors of MΔ) produces candidates;
-///    every candidate is *certified* by locating a real eigenvalue λ of MΔ(t) along a
-///    one-parameter family (phase of the complex blocks; for real blocks the boundary of the
-///    box in pairs of parameters) and returning Δ = Δ(t)/λ with det(I − MΔ) = 0. For two real
-///    blocks the boundary search is exhaustive, so the bound is exact up to the scan resolution.
-///
+///    (Young–Doyle). Candidates come from the Young–Doyle power iteration on the alignment
+///    conditions  M b = β a,  Mᴴ z = β w,  b = Q a,  z = Qᴴ w  (complex scalars: θ_i w_iᴴa_i ≥ 0;
+///    full blocks: b_i = (|a_i|/|w_i|) w_i; real scalars: q_i = ±1 by the sign of Re(w_iᴴa_i),
+///    interior only where Re(w_iᴴa_i) = 0), with the phases of a, w pinned by zᴴa > 0, bᴴw > 0
+///    and the real values moved by the projected step q_i ← sat(q_i + Re(w_iᴴa_i)/(|w_i||a_i|))
+///    (this step rule is ours; the fixed points are exactly the conditions above). A
+///    sweep warm-starts each frequency from the previous one's vectors and Δ.
+///    Every value returned is *certified*: Δ = Δ_u/λ for a real eigenvalue λ of MΔ_u, Δ_u in
+///    the unit ball, so det(I − MΔ) = 0 to rounding (sigma_min reports σ_min(I − MΔ)).
+///    A converged iteration is certified locally (rotation of Δ for all-complex structures;
+///    real eigenvalues of M for one real block, exact; otherwise a crossing search of Im λ
+///    along each real parameter and along the phase of the complex blocks, refined by
+///    regula falsi). When the iteration does not converge, or its β is not confirmed by a real
+///    eigenvalue, the exhaustive scan runs instead: the whole boundary of the box in every pair
+///    of real parameters (exact for two real blocks up to the scan resolution: a crossing is
+///    missed only if Im λ changes sign twice between two of the 2·boundary_points samples of
+///    an edge), then the phase of the complex blocks. MuOptions::exhaustive_lower forces it.
+///    Honest limits: for purely real problems such as Fig. 9 (complex M, real Q) the power
+///    iteration practically never converges — ρ_R(MQ) is attained only where an eigenvalue
+///    crosses the real axis, which the vector iteration does not find — so there the default
+///    path IS the exhaustive scan (made cheap: small fixed-capacity matrices, candidates
+///    refined largest first, regula falsi with the Illinois step instead of bisection). With
+///    more than two real parameters the pairwise scan is a heuristic (a valid bound, not
+///    necessarily μ).
+///  - Sweeps: lower bounds at all frequencies first (warm-started), then the upper bounds,
+///    warm-started from the previous frequency's (D, G) (the coarse smoothing levels are then
+///    skipped) and stopped at (1 + gap_tol)·max(lower(ω), upper_floor_rel·peak lower).
 /// Usage:
 /// \code
 /// BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
 /// MuBounds b = mu_bounds(M_jw, s);     // b.upper.bound, b.upper.D, b.upper.G, b.lower.Delta
 /// MuSweep sw = mu_sweep(Mss, s, mu_frequency_grid(Mss, -1, 6, 400));
 /// \endcode
-/// Cost: per frequency a few hundred Hermitian eigenproblems of the size of M (3×3 for Fig. 9).
+/// Cost (3×3 M of Fig. 9, one core): lower bound ~0.3–0.8 ms per frequency (≈100–400 3×3
+/// complex eigenproblems of the boundary scan); upper bounds tens to hundreds of BFGS steps,
+/// each a 3×3 Hermitian eigenproblem with gradient (a few µs). See bench mu_fig9.
 /// Sources: M. K. H. Fan, A. L. Tits, J. C. Doyle, IEEE TAC 36 (1991) 25–38; P. M. Young,
 /// M. P. Newlin, J. C. Doyle, Int. J. Robust Nonlinear Control 5 (1995); P. M. Young, J. C. Doyle,
 /// IEEE TAC 42 (1997) 123–128; A. Packard, J. C. Doyle, Automatica 29 (1993) 71–109.
