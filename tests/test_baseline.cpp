@@ -107,6 +107,30 @@ TEST_CASE("dobshape report: classical baseline table for a SISO spec", "[baselin
     CHECK(md.find("## Classical DOB baseline") != std::string::npos);
     CHECK(md.find("| -3 dB frequency [Hz] |") != std::string::npos);
     CHECK(md.find("Not applicable") == std::string::npos);
+    // side by side: both sensitivities on one grid, and (the paper spec has a sample rate) the
+    // step-disturbance responses, each with a finite value in every column
+    CHECK(md.find("| unit step disturbance: peak abs(y)") != std::string::npos);
+    for (const char* name : {"/baseline.dat", "/baseline_step.dat"}) {
+        std::ifstream f(out + name);
+        REQUIRE(f.good());
+        std::string line;
+        std::getline(f, line);  // header
+        int rows = 0;
+        bool finite = true;
+        while (std::getline(f, line)) {
+            std::istringstream ls(line);
+            double v = 0.0;
+            int cols = 0;
+            while (ls >> v) {
+                finite = finite && std::isfinite(v);
+                ++cols;
+            }
+            finite = finite && cols >= 3;
+            ++rows;
+        }
+        CHECK(rows > 100);
+        CHECK(finite);
+    }
     fs::remove_all(out);
 }
 

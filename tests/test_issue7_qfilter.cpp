@@ -25,13 +25,31 @@ StateSpace q_filter_two_copies(const StateSpace& G, const StateSpace& K) {
     return negate(series(Sin, KG));
 }
 
-/// max over the grid of |Q1 − Q2| / |Q2|.
+/// Q(jω) by a dense LU solve of (jωI − A) x = B (independent of FrequencyResponse's
+/// Hessenberg path).
+std::complex<double> q_direct(const StateSpace& Q, double w) {
+    using cd = std::complex<double>;
+    const MatrixXcd M = cd(0.0, w) * MatrixXcd::Identity(Q.nx(), Q.nx()) - Q.A.cast<cd>();
+    return (Q.C.cast<cd>() * M.partialPivLu().solve(Q.B.cast<cd>()))(0, 0) + Q.D(0, 0);
+}
+
+/// max over the grid of |Q1 − Q2| / |Q2|, both by q_direct.
 double max_rel_diff(const StateSpace& Q1, const StateSpace& Q2, const std::vector<double>& w) {
-    const FrequencyResponse f1(Q1), f2(Q2);
     double m = 0.0;
     for (double wi : w) {
-        const std::complex<double> a = f1.at(wi)(0, 0), b = f2.at(wi)(0, 0);
+        const std::complex<double> a = q_direct(Q1, wi), b = q_direct(Q2, wi);
         m = std::max(m, std::abs(a - b) / std::abs(b));
+    }
+    return m;
+}
+
+/// max over the grid of |FrequencyResponse(Q) − q_direct(Q)| / |q_direct(Q)|.
+double max_rel_diff_fr(const StateSpace& Q, const std::vector<double>& w) {
+    const FrequencyResponse f(Q);
+    double m = 0.0;
+    for (double wi : w) {
+        const std::complex<double> b = q_direct(Q, wi);
+        m = std::max(m, std::abs(f.at(wi)(0, 0) - b) / std::abs(b));
     }
     return m;
 }
@@ -56,12 +74,17 @@ TEST_CASE("q_filter: one copy of K G, same response as the two-copy form", "[syn
         // K G is strictly proper (G_x is), so D = −(1 − 0)⁻¹ · 0 is exactly zero: no tolerance.
         CHECK(Q.D(0, 0) == 0.0);
         const double d = max_rel_diff(Q, Q2, w);
-        INFO("max relative difference " << d);
-        // Two realizations of one rational function, each evaluated by a Hessenberg solve:
-        // rounding eps times the conditioning of (jωI − A) relative to |Q|, at most ~1e5 on
-        // this grid (|Q| falls to ~1e-6 of its DC value at 1e8 rad/s with states of size
-        // ~1e7): 1e-10 is the stated target, measured ≈ 1e-13 .. 1e-12.
+        const double dfr = max_rel_diff_fr(Q, w);
+        INFO("max relative difference new vs old " << d << ", FrequencyResponse vs dense LU (new) " << dfr);
+        // Two realizations of one rational function, each evaluated by a backward-stable dense
+        // LU solve: relative error eps times the conditioning of (jωI − A) relative to |Q|.
+        // Measured ≤ 3.2e-13 (worst in the x channel at 0.3 rad/s, where the 1.2e7 rad/s pole
+        // of W_x1 and the 0.1 rad/s pole meet); 1e-10 is the stated target with that margin.
         CHECK(d <= 1e-10);
+        // The Hessenberg path on the one-copy realization agrees with the dense solve (measured
+        // ≤ 1.4e-13). On the two-copy realization it did not: up to 0.13 relative at 1e8 rad/s
+        // (|Q| ≈ 1e-18) and 8.6e-9 at 0.1 rad/s in the x channel — one more reason for one copy.
+        CHECK(dfr <= 1e-10);
     }
 }
 

@@ -69,9 +69,32 @@ double hinf_or_nan(const StateSpace& s) {
     return h.ok ? h.norm : std::numeric_limits<double>::quiet_NaN();
 }
 
+/// y(0) of S after a unit step on its first input, S discretized by ZOH at Ts, `steps` samples.
+std::vector<double> unit_step_response(const StateSpace& S, double Ts, int steps) {
+    const StateSpace Sd = c2d_zoh(S, Ts);
+    VectorXd x = VectorXd::Zero(Sd.nx()), u = VectorXd::Zero(Sd.nu());
+    u(0) = 1.0;
+    std::vector<double> y(static_cast<std::size_t>(steps));
+    for (int k = 0; k < steps; ++k) {
+        y[static_cast<std::size_t>(k)] = (Sd.C * x + Sd.D * u)(0);
+        x = Sd.A * x + Sd.B * u;
+    }
+    return y;
+}
+
+/// What the baseline section wrote beside report.md.
+struct BaselineFiles {
+    bool sensitivity = false;  ///< baseline.dat
+    bool step = false;         ///< baseline_step.dat
+};
+
 /// The classical DOB baseline section of report.md (SISO): binomial Q_{r+1,r} with the
 /// −3 dB frequency of the loop-shaping Q, both as the inner DOB loop alone on the nominal plant.
-std::string classical_baseline_section(const StateSpace& G, const StateSpace& K, const StateSpace& Q_ls) {
+/// Side by side: baseline.dat (|1 − Q| and |Q| of both on w) and, when Ts > 0, baseline_step.dat
+/// (both loops' response to a unit output step disturbance, ZOH at Ts, `steps` samples).
+std::string classical_baseline_section(const StateSpace& G, const StateSpace& K, const StateSpace& Q_ls,
+                                       const std::vector<double>& w, double Ts, int steps, const std::string& dir,
+                                       BaselineFiles& files) {
     std::ostringstream md;
     md << "\n## Classical DOB baseline\n\n";
     try {
@@ -101,6 +124,33 @@ std::string classical_baseline_section(const StateSpace& G, const StateSpace& K,
            << "| abs(1 - Q) at f_c/10 [dB] | " << fmt(20.0 * std::log10(s10_ls)) << " | " << fmt(20.0 * std::log10(s10_c)) << " |\n"
            << "| DOB loop alone: largest closed-loop pole real part | " << fmt(max_re(S_ls.A)) << " | " << fmt(ab_c)
            << " |\n";
+        // side by side: the two sensitivities (and Q) on the report's grid
+        const FrequencyResponse fs_ls(S_ls), fs_c(one_minus_qc), fq_ls(Q_ls), fq_c(Qc_ss);
+        std::ostringstream bd;
+        bd << "# w[rad/s] |1-Q| loop-shaping [dB] |1-Q_c| classical [dB] |Q| loop-shaping [dB] |Q_c| classical [dB]\n";
+        auto dbabs = [](std::complex<double> v) { return 20.0 * std::log10(std::abs(v)); };
+        for (double wk : w)
+            bd << wk << " " << dbabs(fs_ls.at(wk)(0, 0)) << " " << dbabs(fs_c.at(wk)(0, 0)) << " " << dbabs(fq_ls.at(wk)(0, 0))
+               << " " << dbabs(fq_c.at(wk)(0, 0)) << "\n";
+        report::write_file_atomically(dir + "baseline.dat", bd.str());
+        files.sensitivity = true;
+        if (Ts > 0.0 && ab_c < 0.0) {
+            // the same unit output step disturbance as step_disturbance.dat, both DOB loops alone
+            const std::vector<double> y_ls = unit_step_response(S_ls, Ts, steps), y_c = unit_step_response(one_minus_qc, Ts, steps);
+            std::ostringstream st;
+            st << "# t[s] y loop-shaping DOB  y classical DOB   (unit output step disturbance, DOB loop alone, ZOH)\n";
+            double pk_ls = 0.0, pk_c = 0.0;
+            for (int k = 0; k < steps; ++k) {
+                const std::size_t i = static_cast<std::size_t>(k);
+                st << k * Ts << " " << y_ls[i] << " " << y_c[i] << "\n";
+                pk_ls = std::max(pk_ls, std::abs(y_ls[i]));
+                pk_c = std::max(pk_c, std::abs(y_c[i]));
+            }
+            report::write_file_atomically(dir + "baseline_step.dat", st.str());
+            files.step = true;
+            md << "| unit step disturbance: peak abs(y), y after " << fmt(steps * Ts) << " s | " << fmt(pk_ls) << ", "
+               << fmt(y_ls.back()) << " | " << fmt(pk_c) << ", " << fmt(y_c.back()) << " |\n";
+        }
         if (!(ab_c < 0.0))
             md << "\nThe classical loop is not internally stable: the nominal inverse cancels the plant's poles.\n";
     } catch (const std::exception& e) {
@@ -187,6 +237,12 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
         have_step = true;
     }
 
+    BaselineFiles bfiles;
+    const double Ts_spec = spec.sample_rate_hz ? 1.0 / *spec.sample_rate_hz : 0.0;
+    const int step_samples = Ts_spec > 0.0 ? static_cast<int>(std::min(20000.0, std::ceil(0.1 / Ts_spec))) : 0;  // as above
+    const std::string baseline_md =
+        run.Q_min ? classical_baseline_section(G, K, *run.Q_min, w, Ts_spec, step_samples, d, bfiles) : std::string();
+
     std::vector<std::string> figures;
     if (have_gnuplot()) {
         progress << "dobshape report: figures (gnuplot)\n" << std::flush;
@@ -200,6 +256,10 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
         };
         if (run.Q_min) figs.push_back({"q", "set logscale x; set xlabel 'rad/s'; set ylabel '|Q| dB'; plot d.'q.dat' u 1:2 w l t 'Q (Eq. 10)'"});
         if (have_step) figs.push_back({"step_disturbance", "set xlabel 's'; set ylabel 'y'; plot d.'step_disturbance.dat' u 1:2 w l t 'y, unit output step disturbance'"});
+        if (bfiles.sensitivity)
+            figs.push_back({"baseline_sensitivity", "set logscale x; set xlabel 'rad/s'; set ylabel 'dB'; plot d.'baseline.dat' u 1:2 w l t '1 - Q, loop-shaping (Eq. 10)', '' u 1:3 w l t '1 - Q_c, classical binomial'"});
+        if (bfiles.step)
+            figs.push_back({"baseline_step", "set xlabel 's'; set ylabel 'y'; plot d.'baseline_step.dat' u 1:2 w l t 'loop-shaping DOB', '' u 1:3 w l t 'classical DOB'"});
         for (const Fig& f : figs) {
             const std::string png = d + f.name + ".png", tmp = d + "." + f.name + ".png.tmp", gp = d + "." + f.name + ".gp";
             report::write_file_atomically(gp, "set terminal pngcairo size 800,500\nset output '" + tmp + "'\nset grid\nd = '" + d +
@@ -237,10 +297,11 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
         md << "| step disturbance: peak abs(y), y after 0.1 s | " << fmt(step_peak) << ", " << fmt(step_final) << " |\n";
     md << "\nCARE residuals (Eq. 6): X " << fmt(run.design.margin.care_x.rel_residual) << ", Z "
        << fmt(run.design.margin.care_z.rel_residual) << ".\n\n";
-    if (run.Q_min) md << classical_baseline_section(G, K, *run.Q_min) << "\n";
+    if (run.Q_min) md << baseline_md << "\n";
     for (const std::string& f : figures) md << "![" << f << "](" << f << ")\n\n";
     md << "Data: result.json, loop_shapes.dat, controller.dat, sensitivity.dat" << (run.Q_min ? ", q.dat" : "")
-       << (have_step ? ", step_disturbance.dat" : "") << ".\n";
+       << (have_step ? ", step_disturbance.dat" : "") << (bfiles.sensitivity ? ", baseline.dat" : "")
+       << (bfiles.step ? ", baseline_step.dat" : "") << ".\n";
     report::write_file_atomically(d + "report.md", md.str());
     progress << "dobshape report: wrote " << out_dir << "/report.md\n";
 }

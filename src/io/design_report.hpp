@@ -6,7 +6,10 @@
 /// G, G_s = W2 G W1 and of the loop G K, columns: ω, G, Gs, GK), controller.dat (σ of K and
 /// K∞), sensitivity.dat (σ̄ of S = (I − G K)⁻¹ and T = I − S), q.dat (|Q|, phase, SISO only),
 /// step_disturbance.dat (y after a unit output step disturbance, needs sample_rate_hz:
-/// the closed loop S is discretized by ZOH at the spec's rate), report.md and, if gnuplot is
+/// the closed loop S is discretized by ZOH at the spec's rate), for SISO specs the classical DOB
+/// baseline beside the loop-shaping Q: baseline.dat (|1 − Q|, |Q| of both) and, with a sample
+/// rate, baseline_step.dat (both DOB loops alone after the same unit output step disturbance),
+/// report.md and, if gnuplot is
 /// on PATH, PNG figures. Every file goes through a temporary file and a rename.
 /// Cost: one design, a few hundred frequency points per curve.
 #include <ostream>
