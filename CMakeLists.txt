@@ -23,8 +23,16 @@ if(DOBSHAPE_WERROR)
   list(APPEND DOBSHAPE_WARNINGS -Werror)
 endif()
 if(DOBSHAPE_SANITIZE)
+  # -fno-sanitize-recover=all: every UBSan finding aborts, so it fails its test.
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    # Clang's pointer-overflow check reports Eigen 3.4's zero-size views of empty matrices
+    # ("applying non-zero offset 16 to null pointer", Eigen/src/Core/Block.h:374, e.g.
+    # MatrixXd(3, 0).middleRows(2, 1)), as in the spec fuzzer's build (fuzz/spec_fuzzer.cpp).
+    # g++ 12 does not flag that pattern (checked), so the g++ build keeps the check.
+    add_compile_options(-fno-sanitize=pointer-overflow)
+  endif()
 endif()
 
 # Use ccache when the machine has it (optional; not a dependency).
