@@ -890,6 +890,7 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
         r.bounds[k].lower = mu_lower(Mw[k], s, o, k > 0 ? &r.bounds[k - 1].lower : nullptr);
         floor = std::max(floor, r.bounds[k].lower.bound);
     }
+    const double peak_lower = floor;
     floor *= o.upper_floor_rel;
     // pass 2: upper bounds, warm-started from the previous frequency's certificates
     // the complex D bound stops at the gap to a lower bound of the complexified problem
@@ -897,7 +898,9 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
     const BlockStructure sc = s.complexified();
     MuLowerBound lc_prev;
     auto upper_at = [&](const MatrixXcd& Mk, MuBounds& b, const MuBounds* prev) {
-        const double target = std::max(b.lower.bound, floor);
+        // stop once upper − lower ≤ gap_tol · (the sweep's peak lower bound): relative gap
+        // gap_tol at the peak, the same absolute accuracy elsewhere
+        const double target = std::max((b.lower.bound + o.gap_tol * peak_lower) / (1.0 + o.gap_tol), floor);
         const MuLowerBound lc = mu_lower(Mk, sc, o, lc_prev.power_b.size() ? &lc_prev : nullptr);
         lc_prev = lc;
         b.upper_complex = upper_impl(Mk, sc, false, o, prev ? &prev->upper_complex : nullptr, std::max(lc.bound, floor));

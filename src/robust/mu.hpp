@@ -44,7 +44,8 @@
 ///    necessarily μ).
 ///  - Sweeps: lower bounds at all frequencies first (warm-started), then the upper bounds,
 ///    warm-started from the previous frequency's (D, G) (the coarse smoothing levels are then
-///    skipped) and stopped at (1 + gap_tol)·max(lower(ω), upper_floor_rel·peak lower); the
+///    skipped) and stopped once upper − lower ≤ gap_tol·(peak lower) (the relative gap gap_tol
+///    at the peak, the same absolute accuracy elsewhere) or upper ≤ upper_floor_rel·peak; the
 ///    complex D bound likewise stops at the gap to a certified lower bound of the complexified
 ///    problem (power iteration certified by rotating Δ; on the Fig. 9 sweep it converges at
 ///    ~27 % of the frequencies, elsewhere the phase-scan fallback gives the same value to 1e-15).
