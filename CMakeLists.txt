@@ -121,3 +121,14 @@ add_test(NAME install_check
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
                  -DPREFIX=${CMAKE_BINARY_DIR}/install-check -P ${CMAKE_SOURCE_DIR}/tests/install/install_check.cmake)
 # --- end command line tool (issue 7) -----------------------------------------------
+
+# --- sanitizers (issue 7): test and CLI targets -------------------------------------
+# GCC's manual notes that sanitizers raise the rate of false -Wmaybe-uninitialized warnings.
+# Observed with g++ 12 at -O1 -fsanitize=address,undefined in libstdc++'s <regex>
+# (std::function inside regex_automaton.h, pulled in by Catch2's main, tests/main.cpp); the
+# library and the case study (dobshape, dobshape_paper) compile clean with it fatal and keep it so.
+if(DOBSHAPE_SANITIZE)
+  target_compile_options(dobshape_tests PRIVATE -Wno-error=maybe-uninitialized)
+  target_compile_options(dobshape_cli PRIVATE -Wno-error=maybe-uninitialized)
+endif()
+# --- end sanitizers (issue 7) -------------------------------------------------------
