@@ -252,7 +252,7 @@ int main(int argc, char** argv) {
                             worst_gap, 1e-9, "eigenvalues of 3x3 Hermitian/general matrices: relative error ~ 1e3 eps", Comparison::AtLeast,
                             "invariant", "reproduced", "smallest relative gap " + g(worst_gap)});
             ctx.claims.add({"mu_lower_certified" + sfx, "Fig. 9", "max over the grid of sigma_min(I - M Delta) for the lower-bound Delta, " + L->name,
-                            "", 0.0, worst_cert, 1e-8, "Delta built from a bisected real eigenvalue: residual ~ eps x condition of the eigenproblem",
+                            "", 0.0, worst_cert, 1e-8, "Delta from a Newton-polished polynomial root or a refined real eigenvalue: residual ~ eps x |M||Delta| x conditioning, |Delta| up to ~1e4 where mu is tiny",
                             Comparison::AtMost, "invariant", "reproduced", ""});
             const double ik = 1.0 / L->ray.k_max;
             ctx.claims.add({"mu_bracket_upper" + sfx, "Fig. 9", "1/k_max (brute force) <= mu upper peak, " + L->name, "", L->sweep.peak_upper, ik,

@@ -764,6 +764,122 @@ struct LowerSearch {
         crossings(fam, 0.0, 2.0, 2 * npts_edge);
     }
 
+    /// Exact path for two real blocks, one of size 1, and nothing else (Fig. 9: δ1 I_2, δ2):
+    /// p(x, y) = det(I − M diag(x I_r, y)) = A(x) + y B(x) is affine in y and of degree ≤ r in
+    /// x, so a real root needs Im(A(x) conj(B(x))) = 0, a real polynomial of degree ≤ 2r in x,
+    /// and then y = −A(x)/B(x). A and B are interpolated exactly at r + 1 points of the circle
+    /// |x| = ρ = 1/‖M‖ (inverse DFT), the real roots found from the companion matrix and
+    /// polished by Newton steps; μ = max over the real roots of 1/max(|x|, |y|).
+    /// Returns false (use the scan instead) for another structure, a degenerate polynomial
+    /// (e.g. real M, whose real roots form curves), no real root, or a root whose y is not
+    /// real to 1e-8 (B(x) ≈ 0: tiny μ with one parameter ~1e5 times the other).
+    bool two_real_exact() {
+        if (s.blocks.size() != 2 || s.has_complex()) return false;
+        std::size_t ib = 0, iy = 1;  // iy: the size-1 block
+        if (s.blocks[1].size != 1) {
+            if (s.blocks[0].size != 1) return false;
+            std::swap(ib, iy);
+        }
+        const Index r = s.blocks[ib].size, ob = off[ib], oy = off[iy];
+        const double mn = M.norm();
+        if (!(mn > 0.0)) return false;
+        const double rho = 1.0 / mn, eta = rho;
+        const Index N = r + 1;
+        auto p = [&](cd x, double y) {
+            CM T = CM::Identity(n, n);
+            CM D = CM::Zero(n, n);
+            for (Index i = 0; i < r; ++i) D(ob + i, ob + i) = x;
+            D(oy, oy) = y;
+            T.noalias() -= M * D;
+            return T.determinant();
+        };
+        // coefficients in ξ = x/ρ: A(ξ) = p(ρξ, 0), Bη(ξ) = p(ρξ, η) − p(ρξ, 0) = η B
+        VectorXcd a = VectorXcd::Zero(N), b = VectorXcd::Zero(N);
+        for (Index k = 0; k < N; ++k) {
+            const cd wk = std::polar(1.0, 2.0 * M_PI * static_cast<double>(k) / static_cast<double>(N));
+            const cd p0 = p(rho * wk, 0.0), p1 = p(rho * wk, eta);
+            for (Index i = 0; i < N; ++i) {
+                const cd e = std::polar(1.0, -2.0 * M_PI * static_cast<double>(i * k) / static_cast<double>(N));
+                a(i) += p0 * e / static_cast<double>(N);
+                b(i) += (p1 - p0) * e / static_cast<double>(N);
+            }
+        }
+        VectorXd q = VectorXd::Zero(2 * r + 1);
+        double cmax = 0.0;
+        for (Index i = 0; i < N; ++i)
+            for (Index j = 0; j < N; ++j) {
+                const cd c = a(i) * std::conj(b(j));
+                q(i + j) += c.imag();
+                cmax = std::max(cmax, std::abs(c));
+            }
+        // a polynomial at the rounding level of its terms (real M): no isolated roots
+        const double qmax = q.cwiseAbs().maxCoeff();
+        if (!(qmax > 1e-10 * cmax)) return false;
+        Index d = 2 * r;
+        while (d > 0 && std::abs(q(d)) <= 1e-13 * qmax) --d;
+        auto qv = [&](double x, double& dq) {
+            double v = 0.0;
+            dq = 0.0;
+            for (Index k = d; k >= 0; --k) {
+                dq = dq * x + v;
+                v = v * x + q(k);
+            }
+            return v;
+        };
+        std::vector<double> roots;
+        if (d >= 1) {
+            MatrixXd C = MatrixXd::Zero(d, d);
+            for (Index k = 0; k < d; ++k) C(0, k) = -q(d - 1 - k) / q(d);
+            for (Index k = 1; k < d; ++k) C(k, k - 1) = 1.0;
+            Eigen::EigenSolver<MatrixXd> es(C, false);
+            if (es.info() != Eigen::Success) return false;
+            for (Index k = 0; k < d; ++k) {
+                const cd z = es.eigenvalues()(k);
+                // a root whose imaginary part is not clearly nonzero: polish it on the real axis
+                if (std::abs(z.imag()) > 1e-6 * (1.0 + std::abs(z))) continue;
+                double x = z.real();
+                for (int it = 0; it < 4; ++it) {
+                    double dq;
+                    const double v = qv(x, dq);
+                    if (dq == 0.0) break;
+                    x -= v / dq;
+                }
+                roots.push_back(x);
+            }
+        }
+        // any doubt (a root whose y is not real to 1e-8, none at all) hands over to the scan
+        bool clean = !roots.empty();
+        for (double xi : roots) {
+            cd A = 0.0, B = 0.0;
+            double As = 0.0, Bs = 0.0;  // Σ |coefficient| |ξ|^k: the rounding scale of A, B
+            for (Index k = N - 1; k >= 0; --k) {
+                A = A * xi + a(k);
+                B = B * xi + b(k);
+                As = As * std::abs(xi) + std::abs(a(k));
+                Bs = Bs * std::abs(xi) + std::abs(b(k));
+            }
+            // a real root of B itself (the structure of M can force one) is a root of
+            // Im(A conj B) without a finite y: no solution, unless A vanishes there as well
+            if (std::abs(B) <= 1e-9 * Bs) {
+                if (std::abs(A) > 1e-9 * As) continue;
+                clean = false;
+                continue;
+            }
+            const cd y = -eta * A / B;
+            if (!(std::abs(y.imag()) <= 1e-8 * std::abs(y) + 1e-300)) {
+                clean = false;
+                continue;
+            }
+            const double d1 = rho * xi, d2 = y.real(), sc = std::max(std::abs(d1), std::abs(d2));
+            if (!(sc > 0.0) || !std::isfinite(sc)) continue;
+            CM Du = CM::Zero(n, n);
+            for (Index i = 0; i < r; ++i) Du(ob + i, ob + i) = d1 / sc;
+            Du(oy, oy) = d2 / sc;
+            accept(Du, cd(1.0 / sc, 0.0));
+        }
+        return clean && best.bound > 0.0;
+    }
+
     /// The exhaustive search (fallback and ground truth): the whole boundary of the box in
     /// every pair of real parameters (exhaustive for two real blocks, up to the scan
     /// resolution), then the phase of the complex blocks; two passes from the best so far.
@@ -822,7 +938,10 @@ MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOpt
     // The power iteration's claim is verified by the certificate; if they disagree (no
     // convergence, or a β that no real eigenvalue confirms), fall back to the exhaustive scan.
     const bool agree = all_converged && L.best.bound > 0.0 && L.best.bound >= (1.0 - 1e-6) * beta_best;
-    L.best.fallback = o.exhaustive_lower || !agree;
+    bool exact = false;
+    if (!agree) exact = L.two_real_exact();
+    L.best.exact_polynomial = exact;
+    L.best.fallback = o.exhaustive_lower || (!agree && !exact);
     if (L.best.fallback) L.exhaustive(L.best.bound > 0.0 ? CM(L.best.Delta * L.best.bound) : D_last, o.boundary_points);
     L.best.converged = agree;
     L.best.iterations = iters;

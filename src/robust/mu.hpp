@@ -36,12 +36,17 @@
 ///    missed only if Im λ changes sign twice between two of the 2·boundary_points samples of
 ///    an edge), then the phase of the complex blocks. MuOptions::exhaustive_lower forces it.
 ///    Honest limits: for purely real problems such as Fig. 9 (complex M, real Q) the power
-///    iteration practically never converges — ρ_R(MQ) is attained only where an eigenvalue
-///    crosses the real axis, which the vector iteration does not find — so there the default
-///    path IS the exhaustive scan (made cheap: small fixed-capacity matrices, candidates
-///    refined largest first, regula falsi with the Illinois step instead of bisection). With
-///    more than two real parameters the pairwise scan is a heuristic (a valid bound, not
-///    necessarily μ).
+///    iteration practically never converges (0 of 1000 Fig. 9 frequencies) — ρ_R(MQ) is
+///    attained only where an eigenvalue crosses the real axis, which the vector iteration does
+///    not find. For two real blocks, one of size 1, with nothing else (Fig. 9: δ1 I_2, δ2)
+///    the fallback is first an EXACT polynomial path: det(I − M diag(x I_r, y)) = A(x) + y B(x),
+///    real roots need Im(A conj B)(x) = 0 (a real polynomial of degree ≤ 2r, companion-matrix
+///    roots polished by Newton), then y = −A/B; used at ~90 % of the Fig. 9 frequencies and
+///    equal to the exhaustive scan to 5e-10 relative there. It hands over to the scan when in
+///    doubt (no real root, B ≈ 0 with A ≈ 0, y not real to 1e-8). The scan itself is made cheap
+///    (small fixed-capacity matrices, candidates refined largest first, regula falsi with the
+///    Illinois step instead of bisection). With more than two real parameters the pairwise
+///    scan is a heuristic (a valid bound, not necessarily μ).
 ///  - Sweeps: lower bounds at all frequencies first (warm-started), then the upper bounds,
 ///    warm-started from the previous frequency's (D, G) (the coarse smoothing levels are then
 ///    skipped) and stopped once upper − lower ≤ gap_tol·(peak lower) (the relative gap gap_tol
@@ -55,9 +60,11 @@
 /// MuBounds b = mu_bounds(M_jw, s);     // b.upper.bound, b.upper.D, b.upper.G, b.lower.Delta
 /// MuSweep sw = mu_sweep(Mss, s, mu_frequency_grid(Mss, -1, 6, 400));
 /// \endcode
-/// Cost (3×3 M of Fig. 9, one core): lower bound ~0.3–0.8 ms per frequency (≈100–400 3×3
-/// complex eigenproblems of the boundary scan); upper bounds tens to hundreds of BFGS steps,
-/// each a 3×3 Hermitian eigenproblem with gradient (a few µs). See bench mu_fig9.
+/// Cost (3×3 M of Fig. 9, one core): lower bound ~0.1 ms per frequency on the polynomial path
+/// (mostly the power iteration), ~0.5 ms where the boundary scan runs (≈100–400 3×3 complex
+/// eigenproblems); upper bounds from a few to ~1000 BFGS steps (near the modes, where the D–G
+/// bound keeps a gap), each a 3×3 Hermitian eigenproblem with gradient. Bench mu_fig9: the
+/// whole 1000-frequency sweep in ~0.3 s.
 /// Sources: M. K. H. Fan, A. L. Tits, J. C. Doyle, IEEE TAC 36 (1991) 25–38; P. M. Young,
 /// M. P. Newlin, J. C. Doyle, Int. J. Robust Nonlinear Control 5 (1995); P. M. Young, J. C. Doyle,
 /// IEEE TAC 42 (1997) 123–128; A. Packard, J. C. Doyle, Automatica 29 (1993) 71–109.
@@ -109,6 +116,7 @@ struct MuLowerBound {
     double sigma_min = 0.0;    ///< σ_min(I − MΔ) (0 for an exact certificate)
     bool converged = false;    ///< power iteration converged and its β was confirmed by the certificate
     bool fallback = false;     ///< the exhaustive boundary scan was run (no convergence, or requested)
+    bool exact_polynomial = false;  ///< two real blocks (one of size 1): the exact polynomial path was used
     int iterations = 0;        ///< power-iteration steps, all starts
     VectorXcd power_b, power_z;  ///< final power-iteration vectors (warm start for a neighbouring frequency)
 };
