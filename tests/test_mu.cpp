@@ -268,7 +268,7 @@ TEST_CASE("mu bounds bracket the brute-force margin of the paper's DOB loop", "[
     CHECK(sw.peak_upper == Approx(so.peak_upper).epsilon(2e-4));
 }
 
-TEST_CASE("power-iteration lower bound agrees with the exhaustive boundary scan on the paper's loop", "[mu]") {
+TEST_CASE("default lower bound (power iteration, exact two-parameter path, scan fallback) agrees with the exhaustive scan on the paper's loop", "[mu]") {
     const auto& cs = paper::case_study();
     const auto& pd = paper::paper_design();
     const paper::PlantParameters p0;
@@ -280,6 +280,7 @@ TEST_CASE("power-iteration lower bound agrees with the exhaustive boundary scan 
     ex.exhaustive_lower = true;
     const MuLowerBound* prev = nullptr;
     MuLowerBound last;
+    int exact = 0;
     for (double w : {30.0, 300.0, 470.0, 481.6, 495.0, 700.0, 2000.0, 5e4}) {
         const MatrixXcd Mw = fr.at(w);
         const MuLowerBound a = mu_lower(Mw, s, MuOptions{}, prev);
@@ -290,7 +291,27 @@ TEST_CASE("power-iteration lower bound agrees with the exhaustive boundary scan 
         check_lower_certificate(Mw, s, b);
         // both refine the same crossings to machine precision (regula falsi on Im λ): 1e-9 relative
         CHECK(a.bound == Approx(b.bound).epsilon(1e-9));
+        exact += a.exact_polynomial ? 1 : 0;
         last = a;
         prev = &last;
     }
+    CHECK(exact > 0);  // the exact two-parameter path is the one exercised here
+}
+
+TEST_CASE("exact two-real-parameter lower bound equals the exhaustive scan on random problems", "[mu]") {
+    std::mt19937 rng(99);
+    const BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
+    MuOptions ex;
+    ex.exhaustive_lower = true;
+    int exact = 0;
+    for (int t = 0; t < 20; ++t) {
+        const MatrixXcd M = random_complex(3, rng);
+        const MuLowerBound a = mu_lower(M, s), b = mu_lower(M, s, ex);
+        INFO("trial " << t << ": default " << a.bound << " (exact " << a.exact_polynomial << "), exhaustive " << b.bound);
+        check_lower_certificate(M, s, a);
+        // polynomial roots polished by Newton vs crossings refined by regula falsi: 1e-9 relative
+        CHECK(a.bound == Approx(b.bound).epsilon(1e-9));
+        exact += a.exact_polynomial ? 1 : 0;
+    }
+    CHECK(exact > 0);
 }
