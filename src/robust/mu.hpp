@@ -25,8 +25,10 @@
 ///    and the real values moved by the projected step q_i ← sat(q_i + Re(w_iᴴa_i)/(|w_i||a_i|))
 ///    (this step rule is ours; the fixed points are exactly the conditions above). A
 ///    sweep warm-starts each frequency from the previous one's vectors and Δ.
-///    Every value returned is *certified*: Δ = Δ_u/λ for a real eigenvalue λ of MΔ_u, Δ_u in
-///    the unit ball, so det(I − MΔ) = 0 to rounding (sigma_min reports σ_min(I − MΔ)).
+///    Every value returned is *certified*: a Δ in the structure with σ̄(Δ) = 1/bound and
+///    det(I − MΔ) = 0 to rounding — Δ = Δ_u/λ for a real eigenvalue λ of MΔ_u (σ_min(I − MΔ)
+///    ~1e-15 on Fig. 9), or Δ = diag(x I, y) from a polynomial root (below; σ_min ≤ 4e-9 on
+///    Fig. 9, where |Δ| reaches 1e4 at frequencies with tiny μ). sigma_min reports it.
 ///    A converged iteration is certified locally (rotation of Δ for all-complex structures;
 ///    real eigenvalues of M for one real block, exact; otherwise a crossing search of Im λ
 ///    along each real parameter and along the phase of the complex blocks, refined by
