@@ -243,17 +243,25 @@ int main(int argc, char** argv) {
         for (const LoopResult* L : {&dob, &inner, &nodob}) {
             const std::string sfx = L == &dob ? "" : (L == &inner ? "_inner" : "_nodob");
             double worst_gap = std::numeric_limits<double>::infinity();
-            double worst_cert = 0.0;
-            for (const MuBounds& b : L->sweep.bounds) {
+            double worst_cert = 0.0, worst_cert_abs = 0.0;
+            const FrequencyResponse fm(L->M);
+            for (std::size_t i = 0; i < L->sweep.w.size(); ++i) {
+                const MuBounds& b = L->sweep.bounds[i];
                 worst_gap = std::min(worst_gap, (b.upper.bound - b.lower.bound) / std::max(b.upper.bound, 1e-300));
-                if (b.lower.bound > 0.0) worst_cert = std::max(worst_cert, b.lower.sigma_min);
+                if (b.lower.bound > 0.0) {
+                    // residual relative to the size of the terms of I - M Delta (|Delta| = 1/lower)
+                    const double mn = Eigen::JacobiSVD<MatrixXcd>(fm.at(L->sweep.w[i])).singularValues()(0);
+                    worst_cert = std::max(worst_cert, b.lower.sigma_min / (1.0 + mn / b.lower.bound));
+                    worst_cert_abs = std::max(worst_cert_abs, b.lower.sigma_min);
+                }
             }
             ctx.claims.add({"mu_upper_ge_lower" + sfx, "Fig. 9", "min over the grid of (upper - lower)/upper, " + L->name, "", 0.0,
                             worst_gap, 1e-9, "eigenvalues of 3x3 Hermitian/general matrices: relative error ~ 1e3 eps", Comparison::AtLeast,
                             "invariant", "reproduced", "smallest relative gap " + g(worst_gap)});
-            ctx.claims.add({"mu_lower_certified" + sfx, "Fig. 9", "max over the grid of sigma_min(I - M Delta) for the lower-bound Delta, " + L->name,
-                            "", 0.0, worst_cert, 1e-8, "Delta from a Newton-polished polynomial root or a refined real eigenvalue: residual ~ eps x |M||Delta| x conditioning, |Delta| up to ~1e4 where mu is tiny",
-                            Comparison::AtMost, "invariant", "reproduced", ""});
+            ctx.claims.add({"mu_lower_certified" + sfx, "Fig. 9", "max over the grid of sigma_min(I - M Delta)/(1 + |M||Delta|) for the lower-bound Delta, " + L->name,
+                            "", 0.0, worst_cert, 1e-8, "Delta from a polished polynomial root or a refined real eigenvalue: relative residual ~ eps x conditioning of the eigenproblem",
+                            Comparison::AtMost, "invariant", "reproduced",
+                            "absolute sigma_min up to " + g(worst_cert_abs) + " where mu is tiny (|Delta| ~ 1e5)"});
             const double ik = 1.0 / L->ray.k_max;
             ctx.claims.add({"mu_bracket_upper" + sfx, "Fig. 9", "1/k_max (brute force) <= mu upper peak, " + L->name, "", L->sweep.peak_upper, ik,
                             1e-6 * ik, "k_max bisected to machine precision; eigenvalue sign decisions ~1e-9 relative", Comparison::AtMost,

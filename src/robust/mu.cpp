@@ -875,7 +875,54 @@ struct LowerSearch {
             CM Du = CM::Zero(n, n);
             for (Index i = 0; i < r; ++i) Du(ob + i, ob + i) = d1 / sc;
             Du(oy, oy) = d2 / sc;
-            accept(Du, cd(1.0 / sc, 0.0));
+            // polish: secant on Im λ(t) of the eigenvalue of M Δ_u(t) nearest 1/sc, t the
+            // parameter inside the box (the other one sits on its boundary), so that the
+            // certificate is Δ_u/λ with λ a real eigenvalue to rounding
+            const bool free_y = std::abs(d2) < std::abs(d1);
+            auto set_t = [&](CM& D, double t) {
+                if (free_y)
+                    D(oy, oy) = t;
+                else
+                    for (Index i = 0; i < r; ++i) D(ob + i, ob + i) = t;
+            };
+            double t0 = free_y ? d2 / sc : d1 / sc;
+            cd lam = cd(1.0 / sc, 0.0);
+            auto im_at = [&](double t, cd& l) {
+                CM D = Du;
+                set_t(D, t);
+                const CV e = eig(D);
+                l = e(nearest(e, lam));
+                return l.imag();
+            };
+            cd l0;
+            double f0 = im_at(t0, l0);
+            double t1 = t0 + 1e-7 * std::max(std::abs(t0), 1e-3);
+            cd l1;
+            double f1 = im_at(t1, l1);
+            for (int it = 0; it < 4 && f1 != f0 && std::abs(f1) > 1e-15 * std::abs(l1); ++it) {
+                const double t2 = t1 - f1 * (t1 - t0) / (f1 - f0);
+                if (!(std::abs(t2) <= 1.0)) break;
+                t0 = t1;
+                f0 = f1;
+                t1 = t2;
+                f1 = im_at(t1, l1);
+            }
+            CM Dp = Du;
+            set_t(Dp, t1);
+            if (std::abs(l1.imag()) <= 1e-12 * std::abs(l1) && std::abs(l1 - lam) <= 1e-6 * std::abs(lam)) {
+                // the polished certificate replaces an unpolished one it ties with (1e-9)
+                const double nrm = Eigen::JacobiSVD<CM>(Dp).singularValues()(0);
+                const double av = std::abs(l1.real()) / nrm;
+                const CM Delta = Dp / cd(l1.real(), 0.0);
+                const double smin = Eigen::JacobiSVD<CM>(CM::Identity(n, n) - M * Delta).singularValues()(n - 1);
+                if (av > 1e3 * kEps * mn && (av > best.bound || (av > best.bound * (1.0 - 1e-9) && smin < best.sigma_min))) {
+                    best.bound = av;
+                    best.Delta = MatrixXcd(Delta);
+                    best.sigma_min = smin;
+                }
+            } else {
+                accept(Du, cd(1.0 / sc, 0.0));
+            }
         }
         return clean && best.bound > 0.0;
     }
