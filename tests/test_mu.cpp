@@ -289,7 +289,8 @@ TEST_CASE("default lower bound (power iteration, exact two-parameter path, scan 
                     << "), exhaustive " << b.bound);
         check_lower_certificate(Mw, s, a);
         check_lower_certificate(Mw, s, b);
-        // both refine the same crossings to machine precision (regula falsi on Im λ): 1e-9 relative
+        // polynomial roots polished by a secant on Im λ, or crossings refined by regula falsi:
+        // both ~1e-13 apart on this loop; 1e-9 leaves room for the eigenvalue conditioning
         CHECK(a.bound == Approx(b.bound).epsilon(1e-9));
         exact += a.exact_polynomial ? 1 : 0;
         last = a;

@@ -43,8 +43,9 @@
 ///    not find. For two real blocks, one of size 1, with nothing else (Fig. 9: δ1 I_2, δ2)
 ///    the fallback is first an EXACT polynomial path: det(I − M diag(x I_r, y)) = A(x) + y B(x),
 ///    real roots need Im(A conj B)(x) = 0 (a real polynomial of degree ≤ 2r, companion-matrix
-///    roots polished by Newton), then y = −A/B; used at ~90 % of the Fig. 9 frequencies and
-///    equal to the exhaustive scan to 5e-10 relative there. It hands over to the scan when in
+///    roots polished by Newton), then y = −A/B, then a secant on Im λ(MΔ) in the interior
+///    parameter; used at ~90 % of the Fig. 9 frequencies and equal to the exhaustive scan to
+///    2e-13 relative on the whole 1000-point grid (with and without DOB). It hands over to the scan when in
 ///    doubt (no real root, B ≈ 0 with A ≈ 0, y not real to 1e-8). The scan itself is made cheap
 ///    (small fixed-capacity matrices, candidates refined largest first, regula falsi with the
 ///    Illinois step instead of bisection). With more than two real parameters the pairwise
