@@ -81,6 +81,7 @@ LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading 
     const SecondOrderUncertainty u = uncertainty();
     LoopResult L;
     L.name = name;
+    //! [fig9_mu]
     L.controller = dob_controller(cs.Gx, pd.x.K, Kdob, reading);
     L.M = uncertain_closed_loop(up, L.controller);
     if (!(abscissa(L.M.A) < 0.0)) throw NumericalFailure(name + ": nominal closed loop is unstable");
@@ -88,12 +89,14 @@ LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading 
     const std::vector<double> w =
         mu_frequency_grid(L.M, base_grid_exp[0], base_grid_exp[1], static_cast<std::size_t>(base_grid_exp[2]), 0.05, 80);
     L.sweep = mu_sweep(L.M, s, w);
+    //! [fig9_mu]
     const StateSpace S = dob_output_sensitivity(cs.Gx, pd.x.K, Kdob, reading);
     const FrequencyResponse fs(S);
     for (double wk : L.sweep.w) {
         L.inv_cover.push_back(cover_radius(u, wk) * std::abs(fs.at(wk)(0, 0)));
         L.inv_cover_peak = std::max(L.inv_cover_peak, L.inv_cover.back());
     }
+    //! [fig9_bruteforce]
     // ground truth from the directly perturbed plant (companion form, not the LFT)
     auto direct = [&](const VectorXd& d) {
         return abscissa(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), L.controller).A);
@@ -101,6 +104,7 @@ LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading 
     // scan k up to 3/μ_lower_peak (the brute force itself is independent of μ; only its range is set by it)
     const double k_hi = L.sweep.peak_lower > 0.0 ? 3.0 / L.sweep.peak_lower : 1e3;
     L.ray = rs_margin_bruteforce(direct, 2, n_rays, k_hi, 150);
+    //! [fig9_bruteforce]
     if (std::isfinite(L.ray.k_max)) {
         const VectorXcd p = balance(dob_closed_loop(second_order_perturbed(u, L.ray.worst_delta(0), L.ray.worst_delta(1)),
                                                     L.controller)).poles();

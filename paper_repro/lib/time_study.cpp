@@ -51,6 +51,7 @@ DiscreteController discrete_controller(LoopCase c, ControllerDiscretization m) {
     return discrete_controller(continuous_controller(c), m);
 }
 
+//! [discrete_controller]
 DiscreteController discrete_controller(const StateSpace& K, ControllerDiscretization m) {
     const double Ts = sample_time();
     DiscreteController d;
@@ -66,6 +67,7 @@ DiscreteController discrete_controller(const StateSpace& K, ControllerDiscretiza
     }
     return d;
 }
+//! [discrete_controller]
 
 SampledDataLoop sampled_loop(LoopCase c, ControllerDiscretization m) {
     return SampledDataLoop(case_study().Gx, discrete_controller(c, m).K);

@@ -35,6 +35,7 @@ void check_params(const SecondOrderUncertainty& u) {
 }
 }  // namespace
 
+//! [parametric_lft]
 UncertainPlant second_order_parametric_lft(const SecondOrderUncertainty& u) {
     check_params(u);
     const double w0 = u.wn, z0 = u.zeta, a = u.wn_rel, b = u.zeta_rel;
@@ -54,6 +55,7 @@ UncertainPlant second_order_parametric_lft(const SecondOrderUncertainty& u) {
     D(1, 3) = w0;
     return UncertainPlant{StateSpace(A, B, C, D), {2, 1}};
 }
+//! [parametric_lft]
 
 StateSpace second_order_perturbed(const SecondOrderUncertainty& u, double delta1, double delta2) {
     check_params(u);

@@ -30,6 +30,7 @@ MatrixXcd k_dob_from_q(const MatrixXcd& Q, const MatrixXcd& G) {
     return -(I - Q).fullPivLu().solve(Q * G.fullPivLu().inverse());
 }
 
+//! [dob_controller]
 StateSpace dob_controller(const StateSpace& G, const StateSpace& K_x, const StateSpace* K_dob, Fig3Reading reading) {
     const Index ny = G.ny(), nu = G.nu();
     if (K_x.nu() != ny || K_x.ny() != nu) throw InvalidArgument("dob_controller: K_x has the wrong dimensions");
@@ -50,6 +51,7 @@ StateSpace dob_controller(const StateSpace& G, const StateSpace& K_x, const Stat
         parallel(StateSpace::gain(MatrixXd::Identity(nu, nu), G.Ts), negate(series(G, *K_dob)));
     return parallel(series(ux, one_minus_KG), udob);
 }
+//! [dob_controller]
 
 StateSpace dob_closed_loop(const StateSpace& G, const StateSpace& C) {
     const Index ny = G.ny(), nu = G.nu(), n = G.nx();
@@ -69,6 +71,7 @@ StateSpace dob_closed_loop(const StateSpace& G, const StateSpace& C) {
     return lft(StateSpace(G.A, B, Cm, D, G.Ts), C);
 }
 
+//! [dob_output_sensitivity]
 StateSpace dob_output_sensitivity(const StateSpace& G, const StateSpace& K_x, const StateSpace* K_dob,
                                   Fig3Reading reading) {
     const StateSpace cl = dob_closed_loop(G, dob_controller(G, K_x, K_dob, reading));
@@ -76,5 +79,6 @@ StateSpace dob_output_sensitivity(const StateSpace& G, const StateSpace& K_x, co
     // rows: y (first ny outputs); columns: d (inputs ny..2ny)
     return StateSpace(cl.A, cl.B.middleCols(ny, ny), cl.C.topRows(ny), cl.D.block(0, ny, ny, ny), cl.Ts);
 }
+//! [dob_output_sensitivity]
 
 }  // namespace dobshape
