@@ -141,25 +141,15 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
     }
 
     // --- X = U21 U11⁻¹ ---------------------------------------------------------------
-    const MatrixXcd U11 = s.U.topLeftCorner(n, n);
-    const MatrixXcd U21 = s.U.bottomLeftCorner(n, n);
-    const Eigen::PartialPivLU<MatrixXcd> lu(U11);
-    res.rcond_u11 = lu.rcond();
-    // U11 has orthonormal-ish columns (‖U11‖ ≤ 1): rcond ≤ 16·n·eps means the LU solve
-    // would have a relative error of order 1/(16 n) or worse, i.e. no reliable digit.
-    if (!(res.rcond_u11 > 16.0 * static_cast<double>(n) * kEps)) {
+    GraphSubspace g = graph_subspace(s.U, n);
+    res.rcond_u11 = g.rcond_u11;
+    if (!g.ok) {
         res.failure = "U11 singular: (A, G) not stabilizable or (Q, A) not detectable (rcond(U11) = " +
                       std::to_string(res.rcond_u11) + ")";
         return res;
     }
-    {
-        const MatrixXcd W = U11.adjoint() * U21;
-        const double wn = W.norm();
-        res.symmetry_error = wn > 0.0 ? (W - W.adjoint()).norm() / wn : 0.0;
-    }
-    // X U11 = U21  <=>  U11ᵀ Xᵀ = U21ᵀ
-    const MatrixXcd Xbt = lu.transpose().solve(U21.transpose());
-    MatrixXd Xb = Xbt.transpose().real();
+    res.symmetry_error = g.symmetry_error;
+    MatrixXd Xb = std::move(g.X);
     Xb = 0.5 * (Xb + Xb.transpose()).eval();
     auto unscale = [&](const MatrixXd& Y) -> MatrixXd {
         MatrixXd X = Di.asDiagonal() * Y * Di.asDiagonal();

@@ -200,23 +200,15 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
     }
 
     // --- X = U21 U11⁻¹ ---------------------------------------------------------------------
-    const MatrixXcd U11 = s.U.topLeftCorner(n, n);
-    const MatrixXcd U21 = s.U.bottomLeftCorner(n, n);
-    const Eigen::PartialPivLU<MatrixXcd> lu(U11);
-    res.rcond_u11 = lu.rcond();
-    // ‖U11‖ ≤ 1: rcond ≤ 16·n·eps leaves no reliable digit in the solve (as care()).
-    if (!(res.rcond_u11 > 16.0 * static_cast<double>(n) * kEps)) {
+    GraphSubspace g = graph_subspace(s.U, n);
+    res.rcond_u11 = g.rcond_u11;
+    if (!g.ok) {
         res.failure = "U11 singular: (A, B) not stabilizable or (Q, A) has unobservable modes on the unit circle (rcond(U11) = " +
                       std::to_string(res.rcond_u11) + ")";
         return res;
     }
-    {
-        const MatrixXcd W = U11.adjoint() * U21;
-        const double wn = W.norm();
-        res.symmetry_error = wn > 0.0 ? (W - W.adjoint()).norm() / wn : 0.0;
-    }
-    const MatrixXcd Xbt = lu.transpose().solve(U21.transpose());
-    MatrixXd Xb = Xbt.transpose().real();
+    res.symmetry_error = g.symmetry_error;
+    MatrixXd Xb = std::move(g.X);
     MatrixXd X = Di.asDiagonal() * Xb * Di.asDiagonal();
     X = 0.5 * (X + X.transpose()).eval();
     const MatrixXd Sz = S.size() > 0 ? S : MatrixXd::Zero(n, m);

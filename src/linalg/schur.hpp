@@ -71,4 +71,23 @@ OrderedSchur ordered_schur_real(const Eigen::MatrixXd& M, const std::function<bo
 Eigen::Index reorder_schur(Eigen::MatrixXcd& U, Eigen::MatrixXcd& T,
                            const std::function<bool(std::complex<double>)>& select);
 
+/// \brief The graph form X = U21 U11⁻¹ of an n-dimensional invariant subspace.
+///
+/// Mathematics: if the first n columns [U11; U21] of a 2n×2n Schur basis span the stable
+/// invariant subspace of a Hamiltonian (CARE) or symplectic (DARE) matrix, that subspace is the
+/// graph of the stabilizing Riccati solution, X = U21 U11⁻¹. In exact arithmetic W = U11ᴴU21
+/// is Hermitian; its relative asymmetry measures the rounding in the subspace.
+/// Usage: `auto g = graph_subspace(s.U, n); if (!g.ok) fail(g.rcond_u11);` (care(), dare()).
+/// Cost: one n×n LU and one triangular solve with n right-hand sides, O(n³).
+struct GraphSubspace {
+    Eigen::MatrixXd X;            ///< Re(U21 U11⁻¹), not symmetrized (empty unless ok)
+    double rcond_u11 = 0.0;       ///< reciprocal condition estimate of U11 (LU based)
+    double symmetry_error = 0.0;  ///< ‖W − Wᴴ‖_F / ‖W‖_F, W = U11ᴴU21 (0 unless ok)
+    /// false when rcond(U11) ≤ 16·n·eps: ‖U11‖ ≤ 1, so the solve would have a relative error
+    /// of order 1/(16 n) or worse, i.e. no reliable digit
+    bool ok = false;
+};
+/// \throws InvalidArgument unless U is 2n×2n with n ≥ 1.
+GraphSubspace graph_subspace(const Eigen::MatrixXcd& U, Eigen::Index n);
+
 }  // namespace dobshape
