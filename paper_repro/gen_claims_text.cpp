@@ -110,13 +110,9 @@ int main(int argc, char** argv) {
 
         // ---------------------------------------------------------------- the DOB reduces the error
         const std::vector<LoopCase> cases{LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical};
-        const double t_ss = settling_time(cases, kSteadyBand, 2.0);
-        const double corner = calibrate_corner(kNoDobClaim, t_ss);
-        LowFrequencyDisturbance gen(disturbance_spec(corner));
-        const std::vector<double> dist = gen.generate();
-        Scenario sc;
-        sc.disturbance = &dist;
-        sc.steps = gen.samples();
+        const Fig7Setup& fig7 = fig7_setup();
+        const double t_ss = fig7.t_steady, corner = fig7.corner_hz;
+        const Scenario sc = fig7.scenario();
         double err[3];
         for (std::size_t i = 0; i < cases.size(); ++i) err[i] = max_tracking_error(simulate_case(sampled_loop(cases[i]), sc), t_ss);
         const double ratio_b = err[2] / err[0], ratio_a = err[1] / err[0];

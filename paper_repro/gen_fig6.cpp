@@ -27,8 +27,8 @@ std::string f(double v, int digits = 3) { return fixed(v, digits); }
 
 int main(int argc, char** argv) {
     return run_generator(argc, argv, "gen_fig6", [](GeneratorContext& ctx) {
-        const double t_ss = settling_time({LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical}, kSteadyBand, 2.0);
-        const double fc = calibrate_corner(kNoDobClaim, t_ss);
+        const Fig7Setup& fig7 = fig7_setup();  // window start, calibrated corner, disturbance
+        const double t_ss = fig7.t_steady, fc = fig7.corner_hz;
 
         // --- the sweep: how the errors depend on the unknown corner --------------------
         const SampledDataLoop inner = sampled_loop(LoopCase::InnerLoop), classical = sampled_loop(LoopCase::Classical);
@@ -55,8 +55,7 @@ int main(int argc, char** argv) {
         ctx.write_data("fig6_sweep.dat", sweep);
 
         // --- the calibrated disturbance ---------------------------------------------------
-        LowFrequencyDisturbance gen(disturbance_spec(fc));
-        const std::vector<double> d = gen.generate();
+        const std::vector<double>& d = fig7.disturbance;
         double peak = 0.0;
         for (double v : d) peak = std::max(peak, std::abs(v));
         std::string out = "# Fig. 6 output disturbance: seeded white noise (seed " + std::to_string(kDisturbanceSeed) +

@@ -44,13 +44,9 @@ double sensitivity_mismatch(const StateSpace& cl_d, const StateSpace& cl_c) {
 int main(int argc, char** argv) {
     return run_generator(argc, argv, "gen_fig7", [](GeneratorContext& ctx) {
         const std::vector<LoopCase> cases{LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical};
-        const double t_ss = settling_time(cases, kSteadyBand, 2.0);
-        const double fc = calibrate_corner(kNoDobClaim, t_ss);
-        LowFrequencyDisturbance gen(disturbance_spec(fc));
-        const std::vector<double> d = gen.generate();
-        Scenario sc;
-        sc.disturbance = &d;
-        sc.steps = gen.samples();
+        const Fig7Setup& fig7 = fig7_setup();  // window start, calibrated corner, disturbance
+        const double t_ss = fig7.t_steady, fc = fig7.corner_hz;
+        const Scenario sc = fig7.scenario();
 
         // --- 1. how the controller is brought to 40 kHz ------------------------------------
         nlohmann::json disc;

@@ -228,9 +228,8 @@ int main(int argc, char** argv) {
         const SampledDataLoop loop_asp_b = sampled_loop(LoopCase::Classical);
         const SampledDataLoop loop_asp_0 = sampled_loop(LoopCase::NoDob);
         // the disturbance of Fig. 7: corner calibrated on the as-printed no-DOB loop (as gen_fig7)
-        const std::vector<LoopCase> cases{LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical};
-        const double t_ss_paper = settling_time(cases, kSteadyBand, 2.0);
-        const double fc = calibrate_corner(kNoDobClaim, t_ss_paper);
+        const Fig7Setup& fig7 = fig7_setup();
+        const double t_ss_paper = fig7.t_steady, fc = fig7.corner_hz;
         // error window: the one of Fig. 7 (set by the as-printed loops). The reconstructed L_x has a
         // finite DC gain (slope from 1 Hz, no integrator), so its disturbance-free step error does
         // not enter a 0.1 nm band at all: its steady offset is measured and reported instead.
@@ -242,11 +241,7 @@ int main(int argc, char** argv) {
             return std::abs(rec0.y(0, rec0.kept() - 1) - rec0.r(0, rec0.kept() - 1));
         };
         const double off_rec_b = step_offset(loop_rec_b), off_rec_0 = step_offset(loop_rec_0);
-        LowFrequencyDisturbance gen(disturbance_spec(fc));
-        const std::vector<double> dist = gen.generate();
-        Scenario sc;
-        sc.disturbance = &dist;
-        sc.steps = gen.samples();
+        const Scenario sc = fig7.scenario();
         const SimulationRecord s_rec_b = simulate_case(loop_rec_b, sc), s_rec_a = simulate_case(loop_rec_a, sc),
                                s_rec_0 = simulate_case(loop_rec_0, sc), s_asp_b = simulate_case(loop_asp_b, sc),
                                s_asp_0 = simulate_case(loop_asp_0, sc);

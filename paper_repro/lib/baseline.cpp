@@ -87,14 +87,13 @@ BaselineComparison baseline_comparison(bool with_rs, int n_rays) {
 BaselineTimeStudy baseline_time_study(const StateSpace& classical_controller) {
     const CaseStudy& cs = case_study();
     BaselineTimeStudy ts;
-    const std::vector<LoopCase> fig7{LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical};
-    ts.t_steady = settling_time(fig7, kSteadyBand, 2.0);  // as gen_fig7
-    ts.corner_hz = calibrate_corner(kNoDobClaim, ts.t_steady);
-    LowFrequencyDisturbance gen(disturbance_spec(ts.corner_hz));
-    ts.d = gen.generate();
+    const Fig7Setup& fig7 = fig7_setup();  // the same window, corner and disturbance as gen_fig7
+    ts.t_steady = fig7.t_steady;
+    ts.corner_hz = fig7.corner_hz;
+    ts.d = fig7.disturbance;
     Scenario sc;
     sc.disturbance = &ts.d;
-    sc.steps = gen.samples();
+    sc.steps = static_cast<Index>(ts.d.size());
 
     auto run = [&](const std::string& name, const StateSpace& Kc) {
         BaselineTimeLoop L;
@@ -104,7 +103,7 @@ BaselineTimeStudy baseline_time_study(const StateSpace& classical_controller) {
         const SampledDataLoop loop(cs.Gx, dc.K);
         L.rho = loop.closed_loop().poles().cwiseAbs().maxCoeff();
         if (!(L.rho < 1.0)) throw NumericalFailure(name + ": the 40 kHz closed loop is unstable");
-        L.settle_s = settling_time(loop, kSteadyBand, 2.0);
+        L.settle_s = settling_time(loop, kSteadyBand, kSettleHorizon);
         L.sd = simulate_case(loop, sc);
         const StateSpace cl = dob_closed_loop(cs.Gx, Kc);
         L.ct = simulate_continuous_loop(cl, 1, sample_time(), sc.steps, scenario_inputs(sc));

@@ -164,4 +164,25 @@ double calibrate_corner(double target, double t_from, double f_lo, double f_hi) 
     throw NumericalFailure("calibrate_corner: no corner in the scanned range gives the target error");
 }
 
+Scenario Fig7Setup::scenario() const {
+    Scenario sc;
+    sc.disturbance = &disturbance;
+    sc.steps = static_cast<Index>(disturbance.size());
+    return sc;
+}
+
+const Fig7Setup& fig7_setup() {
+    static const Fig7Setup setup = [] {
+        Fig7Setup st;
+        st.t_steady = settling_time({LoopCase::NoDob, LoopCase::InnerLoop, LoopCase::Classical}, kSteadyBand, kSettleHorizon);
+        st.corner_hz = calibrate_corner(kNoDobClaim, st.t_steady);
+        LowFrequencyDisturbance gen(disturbance_spec(st.corner_hz));
+        st.disturbance = gen.generate();
+        if (static_cast<Index>(st.disturbance.size()) != gen.samples())
+            throw NumericalFailure("fig7_setup: the disturbance generator returned the wrong number of samples");
+        return st;
+    }();
+    return setup;
+}
+
 }  // namespace dobshape::paper

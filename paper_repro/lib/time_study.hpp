@@ -103,4 +103,24 @@ double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t see
 /// on the first bracketing interval. \throws NumericalFailure when no interval brackets it.
 double calibrate_corner(double target, double t_from, double f_lo = 0.05, double f_hi = 200.0);
 
+/// Horizon of the disturbance-free step used to find the steady state of Fig. 7(b) [s].
+inline constexpr double kSettleHorizon = 2.0;
+
+/// The disturbance scenario of Figs. 6 and 7, defined once for every generator that compares
+/// tracking errors (gen_fig6, gen_fig7, gen_baseline, gen_reconstructed, gen_claims_text):
+///  - t_steady: settling_time() of the three paper loops (no DOB, readings (a) and (b)) with
+///    band kSteadyBand over kSettleHorizon — the start of the error window;
+///  - corner_hz: the one unknown of Sec. 4, calibrated so that the no-DOB error is 13 nm
+///    (calibrate_corner());
+///  - disturbance: the seeded Sec. 4 disturbance with that corner (disturbance_spec()).
+struct Fig7Setup {
+    double t_steady = 0.0;            ///< [s]
+    double corner_hz = 0.0;           ///< [Hz]
+    std::vector<double> disturbance;  ///< d_k [m], one per sample at 40 kHz
+    /// The Fig. 7 scenario (one-track step plus this disturbance). It points into
+    /// `disturbance`, so it is valid as long as this setup is.
+    Scenario scenario() const;
+};
+/// Computed on first use (a few hundred simulations) and kept for the process.
+const Fig7Setup& fig7_setup();
 }  // namespace dobshape::paper
