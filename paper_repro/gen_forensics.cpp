@@ -19,8 +19,11 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <tuple>
+#include <utility>
 #include <vector>
 
+#include "analysis/dob_analysis.hpp"
 #include "analysis/freqresp.hpp"
 #include "core/error.hpp"
 #include "design.hpp"
@@ -307,6 +310,50 @@ int main(int argc, char** argv) {
                         "reproduced",
                         "a power-ratio dB would make the printed weight consistent with '3 dB'; the paper's other dB "
                         "values (Q 0 dB, S 4 dB) are amplitude dB"});
+        // Bandwidth definitions (Fig. 4(a): "L_DOB ... 50Hz", "L_x ... 100Hz"). The ledger's
+        // ld/lx_bandwidth_hz use the 0 dB crossover of |L|; the other usual definitions, for the
+        // target loop L closed with negative feedback (S = 1/(1+L), T = L/(1+L), as a loop shape
+        // is read): ω_B where |S| first reaches 1/√2 from below (Skogestad–Postlethwaite §2.4.5),
+        // ω_BT where |T| falls 3 dB below |T(0)|, and the -3 dB-from-DC point of |L| itself (the
+        // reading of L_DOB as a "2nd-order low pass"). Each row takes the definition nearest to the
+        // printed value, so a "not reproduced" means no definition reaches it.
+        //! [forensics_bandwidth]
+        const auto bandwidths = [](const StateSpace& L) {
+            constexpr double kTwoPiHz = 2.0 * 3.14159265358979323846;
+            const double lo = kTwoPiHz * 0.1, hi = kTwoPiHz * 1e4;  // 0.1 Hz .. 10 kHz [rad/s]
+            const StateSpace one = StateSpace::gain(MatrixXd::Identity(1, 1));
+            std::vector<std::pair<std::string, double>> b;
+            b.push_back({"0 dB crossover of |L|", gain_crossover(L, lo, hi) / kTwoPiHz});
+            // |S| = 1/sqrt(2) from below  <=>  |(1 + L)/sqrt(2)| = 1 from above
+            b.push_back({"w_B: |S| reaches -3 dB", gain_crossover(scale(parallel(one, L), 1.0 / std::sqrt(2.0)), lo, hi) / kTwoPiHz});
+            b.push_back({"w_BT: |T| 3 dB below |T(0)|", minus3db_frequency(feedback(L, one, FeedbackSign::Negative)) / kTwoPiHz});
+            b.push_back({"|L| 3 dB below |L(0)|", minus3db_frequency(L) / kTwoPiHz});
+            return b;
+        };
+        //! [forensics_bandwidth]
+        using BandwidthCase = std::tuple<const char*, const char*, const StateSpace*, double, double>;
+        for (const auto& [id, loop_name, L, printed_hz, tol_hz] :
+             {BandwidthCase{"forensics_bandwidth_defs_dob", "L_DOB", &pd.dob.Gs, 50.0, 5.0},
+              BandwidthCase{"forensics_bandwidth_defs_x", "L_x", &pd.x.Gs, 100.0, 5.0}}) {
+            const auto b = bandwidths(*L);
+            std::size_t best = 0;
+            std::string all;
+            for (std::size_t i = 0; i < b.size(); ++i) {
+                all += (i ? "; " : "") + b[i].first + " " + (std::isfinite(b[i].second) ? f(b[i].second, 2) + " Hz" : "none");
+                if (std::isfinite(b[i].second) &&
+                    (!std::isfinite(b[best].second) || std::abs(b[i].second - printed_hz) < std::abs(b[best].second - printed_hz)))
+                    best = i;
+            }
+            std::printf("%s: %s\n", id, all.c_str());
+            ctx.claims.add({id, "Sec. 3, Fig. 4(a) (forensics: bandwidth definitions)",
+                            std::string("bandwidth of ") + loop_name +
+                                " by the usual definition nearest to the printed value (target loop, negative-feedback S and T)",
+                            "Hz", printed_hz, b[best].second, tol_hz,
+                            "as ld/lx_bandwidth_hz: the printed value read to the nearest 10 Hz, half a unit",
+                            Comparison::Within, "paper", "not reproduced",
+                            "nearest: " + b[best].first + ". All: " + all + "."});
+        }
+
         ctx.claims.add({"forensics_q_dc_printed", "Eq. (15) (forensics, ours)",
                         "|Q(0)| of our Q-filter vs the printed Eq. (15) (constant terms 3.1e11 / 3.1e11)", "",
                         q_printed_dc, q_ours_dc, q_dc_tol, "two 2-digit constants: ratio within [3.05/3.15, 3.15/3.05]",
