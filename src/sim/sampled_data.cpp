@@ -32,6 +32,17 @@ SimulationRecord make_record(Index ny, Index nu, Index kept) {
     return rec;
 }
 
+/// Writes kept sample j of a record: the time and the four signals (y, u as Eigen expressions,
+/// e.g. a segment of the output vector).
+template <class Y, class U>
+void store_sample(SimulationRecord& rec, Index j, double t, const Y& y, const U& u, const VectorXd& r, const VectorXd& d) {
+    rec.t[static_cast<std::size_t>(j)] = t;
+    rec.y.col(j) = y;
+    rec.u.col(j) = u;
+    rec.r.col(j) = r;
+    rec.d.col(j) = d;
+}
+
 }  // namespace
 
 SampledDataLoop::SampledDataLoop(const StateSpace& plant, const StateSpace& controller) {
@@ -158,11 +169,7 @@ SimulationRecord SampledDataLoop::simulate(Index steps, const ExogenousInputs& w
         if (k == next_rec) {
             out.noalias() = Ct_ * z;
             out.noalias() += Dcl_ * in;
-            rec.t[static_cast<std::size_t>(j)] = static_cast<double>(k) * Ts;
-            rec.y.col(j) = out.head(ny);
-            rec.u.col(j) = out.tail(nu);
-            rec.r.col(j) = r;
-            rec.d.col(j) = d;
+            store_sample(rec, j, static_cast<double>(k) * Ts, out.head(ny), out.tail(nu), r, d);
             ++j;
             next_rec += decimation;
         }
@@ -228,11 +235,7 @@ SimulationRecord SampledDataLoop::simulate_reference(Index steps, const Exogenou
         u.noalias() = Kd_.C * xc;
         u.noalias() += Kd_.D * v;
         if (k % decimation == 0) {
-            rec.t[static_cast<std::size_t>(j)] = static_cast<double>(k) * Ts;
-            rec.y.col(j) = v.tail(ny);
-            rec.u.col(j) = u;
-            rec.r.col(j) = r;
-            rec.d.col(j) = d;
+            store_sample(rec, j, static_cast<double>(k) * Ts, v.tail(ny), u, r, d);
             ++j;
         }
         xc_next.noalias() = Kd_.A * xc;
@@ -264,11 +267,7 @@ SimulationRecord simulate_continuous_loop(const StateSpace& cl, Index ny, double
         if (k % decimation == 0) {
             out.noalias() = Ld.C * x;
             out.noalias() += Ld.D * in;
-            rec.t[static_cast<std::size_t>(j)] = static_cast<double>(k) * Ts;
-            rec.y.col(j) = out.head(ny);
-            rec.u.col(j) = out.tail(nu);
-            rec.r.col(j) = r;
-            rec.d.col(j) = d;
+            store_sample(rec, j, static_cast<double>(k) * Ts, out.head(ny), out.tail(nu), r, d);
             ++j;
         }
         for (Index s = 0; s < substeps; ++s) {
