@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <tuple>
 #include <utility>
@@ -319,7 +320,7 @@ int main(int argc, char** argv) {
         // printed value, so a "not reproduced" means no definition reaches it.
         //! [forensics_bandwidth]
         const auto bandwidths = [](const StateSpace& L) {
-            constexpr double kTwoPiHz = 2.0 * 3.14159265358979323846;
+            constexpr double kTwoPiHz = 2.0 * std::numbers::pi;
             const double lo = kTwoPiHz * 0.1, hi = kTwoPiHz * 1e4;  // 0.1 Hz .. 10 kHz [rad/s]
             const StateSpace one = StateSpace::gain(MatrixXd::Identity(1, 1));
             std::vector<std::pair<std::string, double>> b;

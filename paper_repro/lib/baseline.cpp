@@ -90,10 +90,7 @@ BaselineTimeStudy baseline_time_study(const StateSpace& classical_controller) {
     const Fig7Setup& fig7 = fig7_setup();  // the same window, corner and disturbance as gen_fig7
     ts.t_steady = fig7.t_steady;
     ts.corner_hz = fig7.corner_hz;
-    ts.d = fig7.disturbance;
-    Scenario sc;
-    sc.disturbance = &ts.d;
-    sc.steps = static_cast<Index>(ts.d.size());
+    const Scenario sc = fig7.scenario();
 
     auto run = [&](const std::string& name, const StateSpace& Kc) {
         BaselineTimeLoop L;

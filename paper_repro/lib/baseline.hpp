@@ -66,7 +66,6 @@ struct BaselineTimeLoop {
 struct BaselineTimeStudy {
     double t_steady = 0.0;        ///< start of the steady-state window [s]
     double corner_hz = 0.0;       ///< calibrated disturbance corner [Hz]
-    std::vector<double> d;        ///< the disturbance realization [m]
     std::vector<BaselineTimeLoop> loops;  ///< no DOB, loop-shaping (b), loop-shaping (a), classical
 };
 
