@@ -130,6 +130,8 @@ ExportedFilter export_filter(const std::string& name, const std::string& descrip
         e.residualized_poles = rr.removed_poles;
     }
     e.discrete = c2d_tustin(slow, Ts, prewarp_rad_s);
+    e.tustin_input = slow;
+    e.tustin_c = prewarp_rad_s > 0.0 ? prewarp_rad_s / std::tan(0.5 * prewarp_rad_s * Ts) : 2.0 / Ts;
     const std::vector<double> grid = nyquist_grid(Ts);
     if (e.continuous.nu() == 1 && e.continuous.ny() == 1) {
         e.has_sos = true;
@@ -149,6 +151,34 @@ ExportedFilter export_filter(const std::string& name, const std::string& descrip
     return e;
 }
 
+namespace {
+
+/// max over \p w of |H_printed(e^{jωTs}) − H_c(j c tan(ωTs/2))| / (rel |H_c| + abs_frac peak)
+template <class Printed>
+double against_warped(const ExportedFilter& e, double Ts, const std::vector<double>& w, Printed&& printed, double& at,
+                      double abs_frac) {
+    const FrequencyResponse fc(e.tustin_input);
+    std::vector<MatrixXcd> hc;
+    double peak = 0.0;
+    for (double wk : w) {
+        hc.push_back(fc.at(e.tustin_c * std::tan(0.5 * wk * Ts)));
+        peak = std::max(peak, hc.back().cwiseAbs().maxCoeff());
+    }
+    double m = 0.0;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const MatrixXcd hd = printed(w[k]);
+        // Tustin is exact under the warped frequency, so the two agree up to rounding, which
+        // is amplified near z = 1 for slow poles (1 - z ~ |p| Ts; measured up to 2e-6 relative on
+        // the paper's K at 40 kHz): 1e-4 relative (or abs_frac of the peak where the response is
+        // small) allows that and still catches any structural error (a wrong zero, a lost mode).
+        const double r = (hd - hc[k]).cwiseAbs().maxCoeff() / (1e-4 * hc[k].cwiseAbs().maxCoeff() + abs_frac * peak);
+        if (!(r <= m)) m = r, at = w[k];
+    }
+    return m;
+}
+
+}  // namespace
+
 Export export_design(const io::DesignRun& run, double prewarp_rad_s) {
     if (!run.spec.sample_rate_hz) throw InvalidArgument("sample_rate_hz: required by export");
     Export x;
@@ -158,6 +188,55 @@ Export export_design(const io::DesignRun& run, double prewarp_rad_s) {
         x.filters.push_back(export_filter("Q", "Q-filter of Eq. (10), Q = -K G (1 - K G)^-1", *run.Q_min, x.Ts, prewarp_rad_s));
     x.filters.push_back(export_filter("K", "controller K = W1 K_inf W2, positive feedback u = K y", run.design.K, x.Ts,
                                       prewarp_rad_s));
+
+    verify::Report& v = x.verification;
+    const std::vector<double> grid = nyquist_grid(x.Ts, 300);
+    const double w_nyq = std::numbers::pi / x.Ts;
+    for (const ExportedFilter& e : x.filters) {
+        const std::string n = e.name;
+        double at = 0.0;
+        const FrequencyResponse fb(e.balanced);
+        const double ess = against_warped(e, x.Ts, grid, [&](double w) { return fb.at(w); }, at, 1e-7);
+        v.add(n + "_ss_tustin_exact",
+              "printed balanced state space against the continuous model at the warped frequency c tan(w Ts/2), up to "
+              "Nyquist: max |error| / (1e-4 |H| + 1e-7 peak)",
+              ess, "<=", 1.0);
+        if (e.has_sos) {
+            const double esos = against_warped(e, x.Ts, grid, [&](double w) {
+                MatrixXcd h(1, 1);
+                h(0, 0) = evaluate(e.sos, w);
+                return h;
+            }, at, 1e-6);  // the sections' zeros are transmission zeros, ~1e-9 relative: near a
+                           // lightly damped notch 1e-3 below the peak that is ~1e-6 of the peak
+            v.add(n + "_sos_tustin_exact",
+                  "printed second-order sections against the continuous model at the warped frequency: max |error| / "
+                  "(1e-4 |H| + 1e-6 peak)",
+                  esos, "<=", 1.0);
+        }
+        // Below 0.1 Nyquist Tustin's warping is < 0.9 % in frequency and a residualized mode
+        // above Nyquist contributes a phase of less than 0.1 rad: a filter that moves by more
+        // than 5 % there (or 1 % of its peak where it is small) is too fast for the sample rate.
+        const double wmax = 0.1 * w_nyq;
+        const std::vector<double> low = logspace(std::log10(wmax) - 3.0, std::log10(wmax), 120);
+        const verify::Mismatch lm = verify::response_mismatch(e.discrete, e.continuous, low, 0.05, 0.01);
+        v.add(n + "_matches_continuous",
+              "discrete filter against the continuous one up to 0.1 Nyquist: max |error| / (0.05 |H| + 0.01 peak)",
+              lm.ratio, "<=", 1.0);
+    }
+    for (const ExportedFilter& e : x.filters) {
+        if (e.name == "Q") {
+            double m = 0.0;
+            const VectorXcd p = e.balanced.poles();
+            for (Index i = 0; i < p.size(); ++i) m = std::max(m, std::abs(p[i]));
+            v.add("Q_discrete_stable", "largest |z| of the poles of the exported discrete Q", m, "<", 1.0);
+        } else if (e.name == "K") {
+            v.add("K_sampled_loop_stable",
+                  "largest |z| of the closed-loop poles of the ZOH-sampled plant with the exported discrete K, u = K y, "
+                  "assembled directly",
+                  verify::closed_loop_abscissa_direct(c2d_zoh(run.spec.plant, x.Ts), e.balanced), "<", 1.0);
+        }
+    }
+    verify::require(v, "export at " + g17(*run.spec.sample_rate_hz) + " Hz");
     return x;
 }
 
@@ -197,6 +276,7 @@ json to_json(const Export& x) {
         f["ss_float"] = io::ss_to_json(round_to_float(e.balanced));
         j["filters"][e.name] = f;
     }
+    j["verification"] = x.verification.to_json();
     return j;
 }
 
@@ -211,6 +291,10 @@ std::string to_c_header(const Export& x) {
       << " * (not the arithmetic) to single precision, maximized over a grid up to Nyquist. */\n"
       << "#ifndef DOBSHAPE_EXPORT_H\n#define DOBSHAPE_EXPORT_H\n\n"
       << "#define DOBSHAPE_SAMPLE_TIME_S " << g17(x.Ts) << "\n\n";
+    o << "/* Verified before export (measured / bound):\n";
+    for (const verify::Check& c : x.verification.checks)
+        o << " *   " << c.name << ": " << g17(c.measured) << " " << c.relation << " " << g17(c.bound) << "\n";
+    o << " */\n\n";
     for (const ExportedFilter& e : x.filters) {
         const std::string p = "dobshape_" + e.name;
         o << "/* ---- " << e.name << ": " << e.description << " ---- */\n";

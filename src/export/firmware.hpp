@@ -31,6 +31,7 @@
 #include "export/sos.hpp"
 #include "io/result_json.hpp"
 #include "lti/discretize.hpp"
+#include "verify/checks.hpp"
 
 namespace dobshape::firmware {
 
@@ -50,12 +51,21 @@ struct ExportedFilter {
     QuantizationReport quant_sos, quant_ss;  ///< float quantization of the sections / balanced ss
     double sos_vs_ss_rel_error = 0.0;  ///< max over the grid |H_sos − H_ss| / max over the grid |H_ss|
     FrequencyMatch continuous_match;   ///< discrete vs continuous up to 0.1·Nyquist
+    StateSpace tustin_input;  ///< the continuous model Tustin was applied to (after residualization)
+    double tustin_c = 0.0;    ///< c of s = c (z − 1)/(z + 1)
 };
 
 struct Export {
     double Ts = 0.0;
     double prewarp_rad_s = 0.0;
     std::vector<ExportedFilter> filters;
+    /// Independent checks of what is exported (all passed when export_design() returns):
+    /// per filter, the printed sections and the printed balanced state space against the
+    /// continuous model at the Tustin-warped frequency ω_c = c·tan(ωTs/2) (exact for Tustin,
+    /// so agreement to 1e-4 relative is required: rounding near z = 1 only), the discrete Q stable, the discrete K
+    /// stabilizing the ZOH-sampled plant (positive feedback, closed loop assembled directly),
+    /// and each discrete filter within 5 % of the continuous one up to 0.1·Nyquist.
+    verify::Report verification;
 };
 
 /// One filter: reduce, residualize above Nyquist, Tustin, sections, balanced form, bounds.
@@ -63,8 +73,9 @@ struct Export {
 ExportedFilter export_filter(const std::string& name, const std::string& description, const StateSpace& F, double Ts,
                              double prewarp_rad_s = 0.0);
 
-/// Q (SISO plants) and K of a design at the spec's sample rate.
-/// \throws InvalidArgument if the spec has no sample_rate_hz.
+/// Q (SISO plants) and K of a design at the spec's sample rate, verified (Export::verification).
+/// \throws InvalidArgument if the spec has no sample_rate_hz; NumericalFailure naming the
+///         check when a verification fails (nothing is exported then).
 Export export_design(const io::DesignRun& run, double prewarp_rad_s = 0.0);
 
 /// The export as JSON: per filter {sos_double, sos_float, gain, ss_double, ss_float, bounds...}.

@@ -1,5 +1,7 @@
 #include "export/sos.hpp"
 
+#include "verify/checks.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -116,9 +118,9 @@ void accumulate(QuantizationReport& r, double w, cd H, double bound, double err)
 
 }  // namespace
 
-Zpk siso_zpk(const StateSpace& G) {
-    if (G.nu() != 1 || G.ny() != 1) throw InvalidArgument("siso_zpk: the model must be SISO");
-    const StateSpace m = G.nx() ? minreal(G).sys : G;
+namespace {
+
+Zpk zpk_of_minimal(const StateSpace& m) {
     if (m.nx() == 0) return Zpk({}, {}, m.D(0, 0), m.Ts);
     std::vector<cd> p = clean_roots(to_vec(m.poles()));
     std::vector<cd> z = clean_roots(to_vec(transmission_zeros(m)));
@@ -151,6 +153,38 @@ Zpk siso_zpk(const StateSpace& G) {
     const cd g = evalfr(m, best_s)(0, 0);
     const cd k = g * prod_diff(best_s, p) / prod_diff(best_s, z);
     return Zpk(z, p, k.real(), m.Ts);
+}
+
+}  // namespace
+
+Zpk siso_zpk(const StateSpace& G) {
+    if (G.nu() != 1 || G.ny() != 1) throw InvalidArgument("siso_zpk: the model must be SISO");
+    // minreal() checked against G itself: a wrongly removed mode is caught and the model kept
+    const StateSpace m = G.nx() ? verify::reduce_checked(G).sys : G;
+    const Zpk z = zpk_of_minimal(m);
+    if (!m.is_continuous() || m.nx() == 0) return z;
+    // The zeros of a model whose feedthrough D is at rounding level of its response (a
+    // residualized strictly proper filter, D ~ 1e-20 against a peak of 1) are ill-determined:
+    // roots near 1e10 and wrong finite ones (seen: the paper's Q_x residualized above
+    // 20 kHz, sections 900 % off). The zpk is therefore compared with the model it came from;
+    // when it disagrees and D is negligible (<= 1e-12 of the peak response: below the accuracy
+    // to which the response itself is known), the zeros of the strictly proper model are used.
+    const std::vector<double> w = verify::probe_frequencies({&m});
+    auto mismatch = [&](const Zpk& c) {
+        const FrequencyResponse fr(m);
+        double peak = 0.0, worst = 0.0;
+        std::vector<cd> h(w.size());
+        for (std::size_t k = 0; k < w.size(); ++k) h[k] = fr.at(w[k])(0, 0), peak = std::max(peak, std::abs(h[k]));
+        for (std::size_t k = 0; k < w.size(); ++k)
+            if (std::isfinite(std::abs(h[k])))
+                worst = std::max(worst, std::abs(c(cd(0.0, w[k])) - h[k]) / (1e-6 * std::abs(h[k]) + 1e-9 * peak));
+        return std::pair{worst, peak};
+    };
+    const auto [r0, peak] = mismatch(z);
+    if (r0 <= 1.0 || !(std::abs(m.D(0, 0)) <= 1e-12 * peak) || m.D(0, 0) == 0.0) return z;
+    const StateSpace m0(m.A, m.B, m.C, MatrixXd::Zero(1, 1), m.Ts);
+    const Zpk z0 = zpk_of_minimal(m0);
+    return mismatch(z0).first < r0 ? z0 : z;
 }
 
 Zpk tustin_zpk(const Zpk& G, double Ts, double prewarp_rad_s) {

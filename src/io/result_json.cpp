@@ -1,12 +1,15 @@
 #include "io/result_json.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
 
 #include "analysis/freqresp.hpp"
 #include "export/sos.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/dob.hpp"
+#include "synthesis/ncf.hpp"
 
 namespace dobshape::io {
 
@@ -38,6 +41,12 @@ json num(double v) {
     return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
 }
 
+std::string fmt(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%.10g", v);
+    return b;
+}
+
 }  // namespace
 
 json zpk_to_json(const Zpk& z) {
@@ -64,10 +73,186 @@ DesignRun run_design(const DesignSpec& spec) {
                                std::to_string(r.closed_loop_abscissa) + ")");
     if (spec.is_siso()) {
         r.Q = q_filter(spec.plant, r.design.K);  // Eq. (10)
-        r.Q_min = minreal(*r.Q).sys;
+        r.Q_reduction = verify::reduce_checked(*r.Q);
+        r.Q_min = r.Q_reduction.sys;
         r.Q_zpk = firmware::siso_zpk(*r.Q_min);
+        // The zpk and the expanded polynomials are printed only when they reproduce the
+        // verified state space: both are lossy for high-order or stiff Q (transmission zeros
+        // near a tiny feedthrough, expansion of roots spread over decades); the ss is always
+        // printed and always checked against Eqs. (9)/(10).
+        const std::vector<double> wq = verify::probe_frequencies({&*r.Q_min});
+        r.Q_zpk_mismatch = verify::zpk_ss_mismatch(*r.Q_zpk, *r.Q_min, wq);
+        r.Q_zpk_verified = r.Q_zpk_mismatch <= 1.0;
+        r.Q_tf_mismatch = verify::tf_realization_mismatch(to_tf(*r.Q_zpk), *r.Q_min, 1e-6).ratio;
+        r.Q_tf_verified = r.Q_zpk_verified && r.Q_tf_mismatch <= 1.0;
+    }
+    r.verification = verify_design(r);
+    // γ just above γ_min: the central formula of Eq. (14) loses accuracy as L becomes
+    // singular; the certified norm then exceeds γ and the design is refused with that reason.
+    for (const verify::Check& c : r.verification.checks)
+        if (c.name == "achieved_norm_le_gamma" && !c.passed)
+            throw NumericalFailure(
+                "gamma = " + fmt(r.design.gamma) + " is too close to gamma_min = " + fmt(r.design.margin.gamma_min) +
+                " (gamma_factor " + fmt(spec.gamma_factor) + "): the controller of Eq. (14) achieves a certified norm of " +
+                fmt(r.achieved.upper) + " > gamma (L = (1 - gamma^2) I + XZ is nearly singular); use a larger gamma_factor");
+    try {
+        verify::require(r.verification, "design");
+    } catch (const NumericalFailure& e) {
+        // Close to the optimum the controller of Eq. (14) is ill-conditioned (L nearly
+        // singular) and checks downstream of it fail first: say so.
+        if (spec.gamma_factor < 1.0 + 1e-4)
+            throw NumericalFailure(std::string(e.what()) + " (gamma_factor " + fmt(spec.gamma_factor) +
+                                   " is very close to 1: gamma is too close to gamma_min for the central controller "
+                                   "of Eq. (14) to be computed accurately; use a larger gamma_factor)");
+        throw;
     }
     return r;
+}
+
+verify::Report verify_design(const DesignRun& r) {
+    const LoopShapingDesign& d = r.design;
+    const DesignSpec& spec = r.spec;
+    verify::Report v;
+    constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+    // 1. Internal stability, from the raw matrices (not through interconnect.hpp).
+    v.add("closed_loop_stable", "largest real part of the closed-loop poles of the plant with K, u = K y, assembled "
+                                "directly from (A, B, C, D) of both [rad/s]",
+          verify::closed_loop_abscissa_direct(spec.plant, d.K), "<", 0.0);
+    v.add("shaped_loop_stable", "largest real part of the closed-loop poles of G_s = W2 G W1 with K_inf [rad/s]",
+          verify::closed_loop_abscissa_direct(d.Gs, d.K_inf), "<", 0.0);
+
+    // 2. The Riccati equations of Eq. (6), residuals recomputed here from X, Z and G_s.
+    {
+        const MatrixXd& A = d.Gs.A;
+        const MatrixXd& B = d.Gs.B;
+        const MatrixXd& C = d.Gs.C;
+        const MatrixXd& D = d.Gs.D;
+        const Eigen::LLT<MatrixXd> Sl(d.margin.S), Rl(d.margin.R);
+        const MatrixXd At = A - B * Sl.solve(D.transpose() * C);
+        const MatrixXd BSB = B * Sl.solve(B.transpose());
+        const MatrixXd CRC = C.transpose() * Rl.solve(C);
+        const MatrixXd& X = d.margin.X;
+        const MatrixXd& Z = d.margin.Z;
+        const MatrixXd rx = At.transpose() * X + X * At - X * BSB * X + CRC;
+        const MatrixXd rz = At * Z + Z * At.transpose() - Z * CRC * Z + BSB;
+        // relative to the size of the terms that cancel
+        const double sx = 2 * (At.norm() * X.norm()) + (X * BSB * X).norm() + CRC.norm();
+        const double sz = 2 * (At.norm() * Z.norm()) + (Z * CRC * Z).norm() + BSB.norm();
+        const double res = std::max(rx.norm() / std::max(sx, 1e-300), rz.norm() / std::max(sz, 1e-300));
+        // A backward-stable solve leaves a residual of order n·eps·cond relative to these terms
+        // (up to ~3e-8 seen on random stiff shaped plants). This check guards against a garbage
+        // solution (overflow, NaN, a non-solution: residual O(1)); whether X and Z are good
+        // enough is decided by what they produce (closed-loop stability, the certified norm
+        // against gamma, Q against Eqs. 9/10). Hence 1e-6.
+        v.add("riccati_residual", "relative residual of the two Riccati equations of Eq. (6), recomputed from X, Z", res,
+              "<=", 1e-6);
+    }
+
+    // 3. The achieved norm of Eq. (4): certified upper bound against gamma, and against an
+    //    independent grid lower bound on the four-block realization (same norm, Appendix A).
+    v.add("achieved_norm_le_gamma",
+          "certified upper bound of the Eq. (4) norm divided by gamma (1e-8: rounding of the Riccati solutions and of "
+          "Eq. (14))",
+          r.achieved.upper / d.gamma, "<=", 1.0 + 1e-8);
+    {
+        const StateSpace fb = four_block(d.Gs, d.K_inf);
+        const FrequencyResponse fr(fb);
+        double grid_max = 0.0;
+        for (double w : verify::probe_frequencies({&fb}, 400)) grid_max = std::max(grid_max, fr.sigma_max(w));
+        // two evaluations of the same norm on different realizations agree to ~1e-12
+        // relative on these problems; 1e-9 is the rounding allowance.
+        v.add("achieved_norm_upper_vs_grid",
+              "largest sigma of the four-block [K_inf; I](I - G_s K_inf)^-1 [I G_s] on a grid refined at its poles, "
+              "divided by the certified upper bound (must not exceed it)",
+              grid_max / r.achieved.upper, "<=", 1.0 + 1e-9);
+    }
+
+    // 4. The Q-filter (SISO): the printed realization and zpk against Eq. (10) and Eq. (9)
+    //    evaluated pointwise from the spec's plant and the printed K.
+    if (r.Q_min) {
+        const StateSpace& Q = *r.Q_min;
+        double qa = -std::numeric_limits<double>::infinity();
+        const VectorXcd qp = Q.poles();
+        for (Index i = 0; i < qp.size(); ++i) qa = std::max(qa, qp[i].real());
+        if (r.Q_zpk_verified)
+            for (const auto& p : r.Q_zpk->p) qa = std::max(qa, p.real());
+        v.add("q_stable", "largest real part of the poles of the printed Q (state space and zpk) [rad/s]", qa, "<", 0.0);
+
+        const FrequencyResponse fg(spec.plant), fk(d.K), fq(Q);
+        std::optional<FrequencyResponse> fn, fm;  // Ñ, M̃ of the plant for Eq. (9)
+        try {
+            const LeftCoprimeFactors f = normalized_lcf(spec.plant);
+            fn.emplace(f.N);
+            fm.emplace(f.M);
+        } catch (const std::exception&) {
+            // Eq. (9) then uses Ñ⁻¹M̃ = G⁻¹ pointwise (same identity, no factorization)
+        }
+        const std::vector<double> w = verify::probe_frequencies({&spec.plant, &d.K, &*r.Q});
+        // rounding bounds of the three evaluations (verify::evaluation_rounding_bound)
+        const std::vector<double> bq = verify::evaluation_rounding_bound(Q, w);
+        const std::vector<double> bg = verify::evaluation_rounding_bound(spec.plant, w);
+        const std::vector<double> bk = verify::evaluation_rounding_bound(d.K, w);
+        std::vector<std::complex<double>> q10(w.size()), q9(w.size());
+        std::vector<double> ref_bound(w.size());
+        double peak = 0.0;
+        for (std::size_t k = 0; k < w.size(); ++k) {
+            const std::complex<double> g = fg.at(w[k])(0, 0), kk = fk.at(w[k])(0, 0);
+            const std::complex<double> L = kk * g;
+            q10[k] = -L / (1.0 - L);  // Eq. (10)
+            const std::complex<double> ninv_m =
+                fn ? fm->at(w[k])(0, 0) / fn->at(w[k])(0, 0) : 1.0 / g;  // Ñ⁻¹ M̃ = G⁻¹
+            q9[k] = kk / (kk - ninv_m);  // Eq. (9)
+            // dQ = dL / (1 - L)^2 with dL = |K| dG + |G| dK
+            ref_bound[k] = (std::abs(kk) * bg[k] + std::abs(g) * bk[k]) / std::norm(1.0 - L);
+            if (std::isfinite(std::abs(q10[k]))) peak = std::max(peak, std::abs(q10[k]));
+        }
+        // Allowance at each point: 1e-6 relative, or 1e-9 of the peak where |Q| is tiny (a
+        // relative-degree-3 Q falls far below its peak), plus the rounding bounds of evaluating
+        // the printed Q and the reference from their realizations (near a zero, or where Q is
+        // far below its internal signals, that is the accuracy any realization has). A wrongly
+        // removed or kept mode changes Q by far more than all of these.
+        auto worst = [&](auto&& printed, const std::vector<std::complex<double>>& ref, bool with_q_bound, double& at) {
+            double m = 0.0;
+            for (std::size_t k = 0; k < w.size(); ++k) {
+                const double a = std::abs(ref[k]);
+                if (!std::isfinite(a) || !std::isfinite(ref_bound[k])) continue;  // a pole on the axis
+                const double allow = 1e-6 * a + 1e-9 * peak + ref_bound[k] + (with_q_bound ? bq[k] : 0.0);
+                const double e = std::abs(printed(w[k]) - ref[k]) / allow;
+                if (!(e <= m)) m = e, at = w[k];
+            }
+            return m;
+        };
+        double at10 = 0.0, at9 = 0.0;
+        const double e10 = worst([&](double x) { return fq.at(x)(0, 0); }, q10, true, at10);
+        const double e9 = worst([&](double x) { return fq.at(x)(0, 0); }, q9, true, at9);
+        v.add("q_matches_eq10",
+              "printed Q (state space) against Eq. (10) -KG(1 - KG)^-1 from the spec's plant and the printed K, at 0, "
+              "around every pole and on a grid: max |error| / (1e-6 |Q| + 1e-9 peak|Q| + evaluation rounding bounds) "
+              "(worst at " + fmt(at10) + " rad/s)",
+              e10, "<=", 1.0);
+        v.add("q_matches_eq9",
+              std::string("printed Q (state space) against Eq. (9) K(K - N^-1 M)^-1 with ") +
+                  (fn ? "the normalized coprime factors of the plant" : "N^-1 M = G^-1 pointwise") +
+                  ": max |error| / (1e-6 |Q| + 1e-9 peak|Q| + evaluation rounding bounds) (worst at " + fmt(at9) +
+                  " rad/s)",
+              e9, "<=", 1.0);
+        if (r.Q_zpk_verified) {
+            double atz = 0.0;
+            const Zpk& z = *r.Q_zpk;
+            const double ez = worst([&](double x) { return z(std::complex<double>(0.0, x)); }, q9, false, atz);
+            v.add("q_zpk_matches_eq9",
+                  "printed Q (zeros, poles, gain) against Eq. (9): max |error| / (1e-6 |Q| + 1e-9 peak|Q| + rounding "
+                  "bound of the reference) (worst at " + fmt(atz) + " rad/s)",
+                  ez, "<=", 1.0);
+        }
+        if (r.Q_tf_verified)
+            v.add("q_tf_matches_ss",
+                  "printed Q polynomials num/den (Horner, with its own rounding bound) against the printed state space",
+                  r.Q_tf_mismatch, "<=", 1.0);
+        (void)kEps;
+    }
+    return v;
 }
 
 json to_json(const DesignRun& r) {
@@ -81,6 +266,7 @@ json to_json(const DesignRun& r) {
     j["gamma"] = d.gamma;
     j["achieved_norm"] = r.achieved.norm;
     j["achieved_norm_upper"] = num(r.achieved.upper);
+    j["achieved_norm_lower"] = num(r.achieved.lower);
     j["achieved_norm_peak_rad_s"] = num(r.achieved.peak_frequency);
     j["closed_loop_stable"] = r.closed_loop_abscissa < 0.0;
     j["closed_loop_abscissa"] = r.closed_loop_abscissa;
@@ -92,15 +278,36 @@ json to_json(const DesignRun& r) {
     if (r.Q) {
         const TransferFunction tf = to_tf(*r.Q_zpk);
         const double dc = std::abs(evalfr(*r.Q_min, {0.0, 0.0})(0, 0));
-        j["Q"] = {{"equation", "Eq. (10): Q = -K G (1 - K G)^-1"},
-                  {"tf", {{"num", tf.num}, {"den", tf.den}}},
-                  {"zpk", zpk_to_json(*r.Q_zpk)},
-                  {"ss", ss_to_json(*r.Q_min)}};
+        j["Q"] = {{"equation", "Eq. (10): Q = -K G (1 - K G)^-1"}, {"ss", ss_to_json(*r.Q_min)}};
+        if (r.Q_tf_verified) {
+            j["Q"]["tf"] = {{"num", tf.num}, {"den", tf.den}};
+        } else {
+            j["Q"]["tf"] = nullptr;
+            j["Q"]["tf_omitted"] = "the expanded polynomials do not reproduce the verified state space to 1e-6 "
+                                   "(mismatch ratio " + fmt(r.Q_tf_mismatch) + "): use zpk or ss";
+        }
+        if (r.Q_zpk_verified) {
+            j["Q"]["zpk"] = zpk_to_json(*r.Q_zpk);
+        } else {
+            j["Q"]["zpk"] = nullptr;
+            j["Q"]["zpk_omitted"] = "the computed zeros do not reproduce the verified state space to 1e-6 (mismatch "
+                                    "ratio " + fmt(r.Q_zpk_mismatch) + "; ill-conditioned zeros): use ss";
+        }
         j["q_dc_gain_db"] = num(20.0 * std::log10(dc));
         j["q_order"] = r.Q_min->nx();
         j["q_realization_order"] = r.Q->nx();
-        j["q_relative_degree"] = static_cast<long>(r.Q_zpk->p.size()) - static_cast<long>(r.Q_zpk->z.size());
+        j["q_reduction"] = {{"proposed_order", r.Q_reduction.reduced_order},
+                            {"kept", r.Q_reduction.reduction_kept},
+                            {"mismatch_ratio", num(r.Q_reduction.mismatch.ratio)},
+                            {"note", "minreal() result checked against the unreduced Eq. (10) realization at 0, "
+                                     "around every pole and on a grid (1e-8 relative); kept = false: the unreduced "
+                                     "(balanced) realization is printed"}};
+        if (r.Q_zpk_verified)
+            j["q_relative_degree"] = static_cast<long>(r.Q_zpk->p.size()) - static_cast<long>(r.Q_zpk->z.size());
+        else
+            j["q_relative_degree"] = nullptr;  // the zeros are not reliable enough to count them
     }
+    j["verification"] = r.verification.to_json();
     return j;
 }
 

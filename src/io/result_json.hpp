@@ -10,7 +10,9 @@
 ///   closed_loop_stable, closed_loop_abscissa, controller {A,B,C,D}, shaped_controller {A,B,C,D},
 ///   care {x, z}: {rel_residual, rcond_u11, symmetry_error, min_abs_real_eig, newton_iterations,
 ///   closed_loop_abscissa}, and for SISO: Q {tf {num, den}, zpk {z, p, k}, ss {A,B,C,D}},
-///   q_dc_gain_db, q_order (minimal), q_realization_order (of q_filter()), q_relative_degree.
+///   q_dc_gain_db, q_order (minimal), q_realization_order (of q_filter()), q_relative_degree,
+///   q_reduction, and verification {<check>: {passed, measured, relation, bound, what}}: every
+///   check passed, or the design is refused (NumericalFailure, exit 1).
 #include <optional>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +21,7 @@
 #include "io/spec.hpp"
 #include "lti/transfer_function.hpp"
 #include "synthesis/loop_shaping.hpp"
+#include "verify/checks.hpp"
 
 namespace dobshape::io {
 
@@ -31,7 +34,21 @@ struct DesignRun {
     std::optional<StateSpace> Q;       ///< q_filter(G, K) (Eq. 10), SISO only
     std::optional<StateSpace> Q_min;   ///< its minimal realization
     std::optional<Zpk> Q_zpk;          ///< zeros/poles/gain of Q
+    verify::CheckedReduction Q_reduction;  ///< how Q_min was obtained from Q (checked minreal)
+    bool Q_zpk_verified = false;       ///< Q_zpk reproduces Q_min (else not printed)
+    double Q_zpk_mismatch = 0.0;       ///< verify::zpk_ss_mismatch(Q_zpk, Q_min)
+    bool Q_tf_verified = false;        ///< to_tf(Q_zpk) reproduces Q_min (else not printed)
+    double Q_tf_mismatch = 0.0;
+    verify::Report verification;       ///< the independent checks (all passed when run_design returns)
 };
+
+/// The independent checks of a design (see verify/checks.hpp): closed-loop stability of the
+/// plant with K and of G_s with K∞ from the raw matrices, the Eq. (6) residuals recomputed,
+/// the certified Eq. (4) norm against γ and against a grid on the four-block realization, and
+/// for SISO plants the printed Q (state space, zpk, tf) against Eq. (10) and Eq. (9) evaluated
+/// pointwise from the spec's plant and the printed K. run_design() refuses a design for which
+/// any of them fails.
+verify::Report verify_design(const DesignRun& run);
 
 /// ncfsyn() with the spec's weights and γ factor, the Eq. (4) norm and, for a SISO plant,
 /// Q = q_filter(G, K) (Eq. 10).

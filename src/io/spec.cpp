@@ -1,6 +1,7 @@
 #include "io/spec.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <complex>
 #include <fstream>
 #include <sstream>
@@ -8,6 +9,7 @@
 
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
+#include "verify/checks.hpp"
 
 namespace dobshape::io {
 
@@ -104,6 +106,22 @@ auto named(const std::string& path, F&& f) -> decltype(f()) {
     }
 }
 
+/// Realization check of a tf/zpk (issue: a denominator expanded from (s + 1)^30 gave a
+/// realization with DC gain 0.80 instead of 1). The realization must reproduce the given
+/// polynomials / roots to 1e-6 relative wherever they can be evaluated accurately (the
+/// allowance adds their own Horner rounding bound, verify::tf_realization_mismatch): a
+/// well-conditioned tf is realized to ~1e-12, so 1e-6 refuses only a realization whose roots
+/// are wrong in the leading digits.
+constexpr double kRealizationRelTol = 1e-6;
+
+void check_realization(const verify::Mismatch& m, const std::string& path, const std::string& why) {
+    if (m.ratio <= 1.0) return;
+    char b[200];
+    std::snprintf(b, sizeof b, ": the realization differs from the given transfer function by %.3g at %.6g rad/s (peak |H| %.3g); ",
+                  m.max_abs_error, m.at_rad_s, m.peak);
+    throw NumericalFailure(path + b + why);
+}
+
 StateSpace parse_tf(const json& j, const std::string& path) {
     if (!j.is_object()) fail(path, std::string("expected an object {\"num\", \"den\"}, got ") + type_name(j));
     only_fields(j, {"num", "den"}, path);
@@ -118,7 +136,12 @@ StateSpace parse_tf(const json& j, const std::string& path) {
     if (num.size() - lead > den.size())
         fail(path, "improper transfer function (degree of num " + std::to_string(num.size() - lead - 1) +
                        " > degree of den " + std::to_string(den.size() - 1) + ")");
-    return named(path, [&] { return to_ss(TransferFunction(num, den)); });
+    const TransferFunction tf = named(path, [&] { return TransferFunction(num, den); });
+    const StateSpace ss = named(path, [&] { return to_ss(tf); });
+    check_realization(verify::tf_realization_mismatch(tf, ss, kRealizationRelTol), path,
+                      "the polynomials are too ill-conditioned to be realized from their roots (give the system as "
+                      "zpk, whose roots are exact, or as ss)");
+    return ss;
 }
 
 StateSpace parse_zpk(const json& j, const std::string& path) {
@@ -130,7 +153,11 @@ StateSpace parse_zpk(const json& j, const std::string& path) {
     if (z.size() > p.size())
         fail(path, "improper: " + std::to_string(z.size()) + " zeros but only " + std::to_string(p.size()) + " poles");
     if (k == 0.0) return StateSpace::gain(MatrixXd::Zero(1, 1));
-    return named(path, [&] { return to_ss(Zpk(z, p, k)); });
+    const Zpk zk = named(path, [&] { return Zpk(z, p, k); });
+    const StateSpace ss = named(path, [&] { return to_ss(zk); });
+    check_realization(verify::zpk_realization_mismatch(zk, ss, kRealizationRelTol), path,
+                      "its state-space realization does not reproduce the zeros/poles/gain (badly scaled roots?)");
+    return ss;
 }
 
 StateSpace parse_ss(const json& j, const std::string& path) {

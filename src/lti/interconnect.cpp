@@ -228,18 +228,24 @@ MinrealResult minreal(const StateSpace& G, double rel_tol) {
         res.sys = G;
         return res;
     }
-    // controllability
+    // The rank decisions below compare against the norm of [A B] (resp. [A; C]): on an
+    // unscaled stiff realization (poles 1e-6 and 1e9 rad/s, B = [1; 1e9]) the coupling that
+    // makes a slow mode controllable falls below tol·‖[A B]‖ and the mode is wrongly removed.
+    // The staircase therefore runs on the power-of-two balanced realization (an exact
+    // similarity), where such couplings are of the size of the matrix. When nothing is
+    // removed, G itself is returned unchanged.
+    const StateSpace Gb = balance(G);
     MatrixXd AB(n, n + G.nu());
-    AB << G.A, G.B;
+    AB << Gb.A, Gb.B;
     const double tolc = rt * std::max(AB.norm(), 1e-300);
-    auto [Qc, nc] = controllable_part(G.A, G.B, tolc);
+    auto [Qc, nc] = controllable_part(Gb.A, Gb.B, tolc);
     // When nothing is removed the realization is kept as it is: the staircase basis would only
     // add rounding (it turns structural zeros such as C B = 0 of a relative-degree-3 Q-filter
     // into ~1e-13, which transmission_zeros() then reports as spurious zeros near 1e10).
     const bool keep_c = nc == n;
-    MatrixXd A1 = keep_c ? G.A : MatrixXd((Qc.transpose() * G.A * Qc).topLeftCorner(nc, nc));
-    MatrixXd B1 = keep_c ? G.B : MatrixXd((Qc.transpose() * G.B).topRows(nc));
-    MatrixXd C1 = keep_c ? G.C : MatrixXd((G.C * Qc).leftCols(nc));
+    MatrixXd A1 = keep_c ? Gb.A : MatrixXd((Qc.transpose() * Gb.A * Qc).topLeftCorner(nc, nc));
+    MatrixXd B1 = keep_c ? Gb.B : MatrixXd((Qc.transpose() * Gb.B).topRows(nc));
+    MatrixXd C1 = keep_c ? Gb.C : MatrixXd((Gb.C * Qc).leftCols(nc));
     res.removed_uncontrollable = n - nc;
     // observability by duality
     MatrixXd AC(nc + G.ny(), nc);
@@ -251,6 +257,10 @@ MinrealResult minreal(const StateSpace& G, double rel_tol) {
     MatrixXd B2 = keep_o ? B1 : MatrixXd((Qo.transpose() * B1).topRows(no));
     MatrixXd C2 = keep_o ? C1 : MatrixXd((C1 * Qo).leftCols(no));
     res.removed_unobservable = nc - no;
+    if (keep_c && keep_o) {
+        res.sys = G;  // minimal already: the caller's realization, untouched
+        return res;
+    }
     res.sys = StateSpace(A2, B2, C2, G.D, G.Ts);
     return res;
 }

@@ -1,0 +1,335 @@
+// Correct or refuse: seeded random designs through the whole `dobshape design` path (spec
+// JSON → parse → ncfsyn → Q → verification → result JSON). Every design the tool accepts is
+// re-checked here from the *printed* JSON by routes that share no code path with the one that
+// produced it; every refusal must carry a reason. The tool may refuse; it may never print a
+// wrong result.
+//
+//   default suite: 60 designs, "[random]"; `make test-slow`: 1000 designs, "[.slow]".
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "analysis/freqresp.hpp"
+#include "io/result_json.hpp"
+#include "io/spec.hpp"
+#include "lti/interconnect.hpp"
+#include "lti/transfer_function.hpp"
+#include "synthesis/loop_shaping.hpp"
+#include "verify/checks.hpp"
+
+using namespace dobshape;
+using json = nlohmann::json;
+using cd = std::complex<double>;
+
+namespace {
+
+double log_uniform(std::mt19937_64& rng, double lo, double hi) {
+    std::uniform_real_distribution<double> u(std::log10(lo), std::log10(hi));
+    return std::pow(10.0, u(rng));
+}
+
+json roots_json(const std::vector<cd>& r) {
+    json a = json::array();
+    for (const cd& x : r) {
+        if (x.imag() == 0.0) a.push_back(x.real());
+        else a.push_back({x.real(), x.imag()});
+    }
+    return a;
+}
+
+/// A random stable SISO zpk: n poles (real, and lightly to well damped pairs), fewer zeros.
+/// `stiff` spreads the poles over 1e-6..1e9 rad/s.
+Zpk random_plant(std::mt19937_64& rng, int n, bool stiff) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double lo = stiff ? 1e-6 : 1e-1, hi = stiff ? 1e9 : 1e4;
+    std::vector<cd> p, z;
+    while (static_cast<int>(p.size()) < n) {
+        const double w = log_uniform(rng, lo, hi);
+        if (static_cast<int>(p.size()) + 2 <= n && u(rng) < 0.5) {
+            const double zeta = log_uniform(rng, 1e-3, 0.7);
+            const cd q(-zeta * w, w * std::sqrt(1.0 - zeta * zeta));
+            p.push_back(q);
+            p.push_back(std::conj(q));
+        } else {
+            p.emplace_back(-w, 0.0);
+        }
+    }
+    const int nz = std::uniform_int_distribution<int>(0, std::max(0, n - 2))(rng);
+    for (int i = 0; i < nz; ++i) {
+        const double w = log_uniform(rng, lo, hi);
+        z.emplace_back(u(rng) < 0.8 ? -w : w, 0.0);  // some right-half-plane zeros too
+    }
+    // gain: |G| = 10^±2 at a frequency between the poles
+    const Zpk unit(z, p, 1.0);
+    const double wm = log_uniform(rng, lo, hi);
+    const double k = log_uniform(rng, 1e-2, 1e2) / std::abs(unit(cd(0.0, wm)));
+    return Zpk(z, p, u(rng) < 0.5 ? k : -k);
+}
+
+/// Random stable minimum-phase weight k (s + a)/(s + b) or k (s + a)^2/((s + b)(s + c)).
+Zpk random_weight(std::mt19937_64& rng) {
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const double k = log_uniform(rng, 0.1, 10.0);
+    if (u(rng) < 0.6) return Zpk({cd(-log_uniform(rng, 1e-1, 1e3), 0.0)}, {cd(-log_uniform(rng, 1e-2, 1e2), 0.0)}, k);
+    const double a = log_uniform(rng, 1e-1, 1e3);
+    return Zpk({cd(-a, 0.0), cd(-a, 0.0)}, {cd(-log_uniform(rng, 1e-2, 1e2), 0.0), cd(-log_uniform(rng, 1e2, 1e5), 0.0)},
+               k);
+}
+
+/// The system as spec JSON in one of the three forms; also returns the exact realization the
+/// test uses as "the spec's plant" (from the zpk, independently of the parser's route).
+json system_json(const Zpk& zpk, int form, std::mt19937_64& rng) {
+    if (form == 0) return {{"zpk", {{"z", roots_json(zpk.z)}, {"p", roots_json(zpk.p)}, {"k", zpk.k}}}};
+    if (form == 1) {
+        const TransferFunction tf = to_tf(zpk);
+        return {{"tf", {{"num", tf.num}, {"den", tf.den}}}};
+    }
+    // ss: the sectioned realization under a random well-conditioned similarity
+    const StateSpace G = to_ss(zpk);
+    const Index n = G.nx();
+    std::normal_distribution<double> g(0.0, 1.0);
+    MatrixXd T = MatrixXd::Identity(n, n);
+    for (Index i = 0; i < n; ++i)
+        for (Index k = 0; k < n; ++k) T(i, k) += 0.3 * g(rng);
+    const StateSpace Gt = similarity(G, T);
+    return {{"ss", io::ss_to_json(Gt)}};
+}
+
+StateSpace ss_of(const json& j) {
+    auto mat = [](const json& a, Index rows_if_empty, Index cols_if_empty) {
+        if (a.empty()) return MatrixXd(rows_if_empty, cols_if_empty);
+        MatrixXd M(static_cast<Index>(a.size()), static_cast<Index>(a[0].size()));
+        for (Index i = 0; i < M.rows(); ++i)
+            for (Index k = 0; k < M.cols(); ++k) M(i, k) = a[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)];
+        return M;
+    };
+    const MatrixXd D = mat(j["D"], 0, 0);
+    const MatrixXd A = mat(j["A"], 0, 0);
+    const MatrixXd B = mat(j["B"], A.rows(), D.cols());
+    const MatrixXd C = mat(j["C"], D.rows(), A.rows());
+    return StateSpace(A, B, C, D);
+}
+
+/// Frequencies for the independent checks: dense log grid over the poles ± 3 decades, plus
+/// Im p + k |Re p|, k = -3..3, around each pole (a lightly damped peak is ~|Re p| wide).
+std::vector<double> dense_grid(const std::vector<const StateSpace*>& ms, int n) {
+    std::vector<double> w{0.0};
+    double lo = 1e300, hi = 0.0;
+    for (const StateSpace* m : ms) {
+        const VectorXcd p = m->poles();
+        for (Index i = 0; i < p.size(); ++i) {
+            const double a = std::abs(p[i]);
+            if (a > 0.0) lo = std::min(lo, a), hi = std::max(hi, a);
+            for (int k = -3; k <= 3; ++k) {
+                const double x = std::abs(p[i].imag()) + 0.5 * k * std::abs(p[i].real());
+                if (x > 0.0) w.push_back(x);
+            }
+        }
+    }
+    if (!(hi > 0.0)) lo = hi = 1.0;
+    const std::vector<double> g = logspace(std::log10(lo) - 3.0, std::log10(hi) + 3.0, static_cast<std::size_t>(n));
+    w.insert(w.end(), g.begin(), g.end());
+    std::sort(w.begin(), w.end());
+    return w;
+}
+
+/// Max of sigma_max over the grid, then a golden refinement around the best few points.
+double grid_norm(const StateSpace& sys, const std::vector<double>& w) {
+    const FrequencyResponse fr(sys);
+    std::vector<std::pair<double, std::size_t>> v;
+    for (std::size_t k = 0; k < w.size(); ++k) v.emplace_back(fr.sigma_max(w[k]), k);
+    std::sort(v.rbegin(), v.rend());
+    double best = v.empty() ? 0.0 : v[0].first;
+    for (std::size_t t = 0; t < std::min<std::size_t>(4, v.size()); ++t) {
+        const std::size_t k = v[t].second;
+        double a = k > 0 ? w[k - 1] : w[k], b = k + 1 < w.size() ? w[k + 1] : w[k];
+        for (int it = 0; it < 60 && b > a; ++it) {
+            const double m1 = a + (b - a) / 3.0, m2 = b - (b - a) / 3.0;
+            const double f1 = fr.sigma_max(m1), f2 = fr.sigma_max(m2);
+            best = std::max({best, f1, f2});
+            if (f1 < f2) a = m1;
+            else b = m2;
+        }
+    }
+    return best;
+}
+
+struct Tally {
+    int accepted = 0, refused = 0, invalid = 0, zpk_omitted = 0;
+};
+
+/// One random design; returns whether the tool accepted it. Every accepted design is checked.
+void run_one(std::uint64_t seed, Tally& t) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const bool stiff = u(rng) < 0.15;
+    const bool mimo = u(rng) < 0.15;
+    const int n = std::uniform_int_distribution<int>(mimo ? 1 : 2, mimo ? 3 : 8)(rng);
+    json spec;
+    StateSpace G;  // the plant as the test realizes it
+    if (!mimo) {
+        const Zpk p = random_plant(rng, n, stiff);
+        const int form = std::uniform_int_distribution<int>(0, 2)(rng);
+        spec["plant"] = system_json(p, form, rng);
+        G = to_ss(p);
+    } else {
+        json rows = json::array();
+        StateSpace Gm;
+        for (int i = 0; i < 2; ++i) {
+            json row = json::array();
+            StateSpace r;
+            for (int k = 0; k < 2; ++k) {
+                const Zpk e = random_plant(rng, n, false);
+                row.push_back({{"zpk", {{"z", roots_json(e.z)}, {"p", roots_json(e.p)}, {"k", e.k}}}});
+                const StateSpace es = to_ss(e);
+                r = k == 0 ? es : hstack(r, es);
+            }
+            rows.push_back(row);
+            Gm = i == 0 ? r : vstack(Gm, r);
+        }
+        spec["plant"] = {{"tf_matrix", rows}};
+        G = Gm;
+    }
+    const Zpk w1 = random_weight(rng);
+    spec["W1"] = {{"zpk", {{"z", roots_json(w1.z)}, {"p", roots_json(w1.p)}, {"k", w1.k}}}};
+    if (u(rng) < 0.5) {
+        const Zpk w2 = random_weight(rng);
+        spec["W2"] = {{"zpk", {{"z", roots_json(w2.z)}, {"p", roots_json(w2.p)}, {"k", w2.k}}}};
+    }
+    const double r = u(rng);
+    const double factor = r < 0.1 ? 1.0 + log_uniform(rng, 1e-9, 1e-3) : 1.0 + log_uniform(rng, 0.05, 2.0);
+    spec["gamma_factor"] = factor;
+
+    INFO("seed " << seed << " spec " << spec.dump());
+    // DOBSHAPE_DUMP_SPECS=DIR writes every spec to DIR/<seed>.json, to replay one with the CLI
+    if (const char* dir = std::getenv("DOBSHAPE_DUMP_SPECS"))
+        std::ofstream(std::string(dir) + "/" + std::to_string(seed) + ".json") << spec.dump(2) << "\n";
+    json out;
+    try {
+        const io::DesignRun run = io::run_design(io::parse_spec(spec));
+        out = io::to_json(run);
+    } catch (const InvalidArgument& e) {
+        CHECK(std::string(e.what()).size() > 10);  // a refusal says why
+        ++t.refused;
+        if (std::getenv("DOBSHAPE_LOG_REFUSALS")) std::fprintf(stderr, "refused %llu: %s\n", static_cast<unsigned long long>(seed), e.what());
+        return;
+    } catch (const NumericalFailure& e) {
+        CHECK(std::string(e.what()).size() > 10);
+        ++t.refused;
+        if (std::getenv("DOBSHAPE_LOG_REFUSALS")) std::fprintf(stderr, "refused %llu: %s\n", static_cast<unsigned long long>(seed), e.what());
+        return;
+    }
+    ++t.accepted;
+    bool ok = true;
+    const StateSpace K = ss_of(out["controller"]);
+    const double gamma = out["gamma"].get<double>();
+
+    // 1. closed loop, built here through interconnect.hpp (the tool assembles it directly)
+    const StateSpace S = output_sensitivity(G, K);
+    for (Index i = 0; i < S.nx(); ++i) ok = ok && S.poles()[i].real() < 0.0;
+    CHECK(ok);
+
+    // 2. achieved norm: the printed certified upper bound is <= gamma (1 + 1e-8) and is not
+    //    below a dense-grid lower bound of the four-block map, recomputed from the printed
+    //    shaped controller and the shaped plant W2 G W1 formed here (1e-9: rounding of two
+    //    evaluations of the same norm on different realizations)
+    const StateSpace Kinf = ss_of(out["shaped_controller"]);
+    const io::DesignSpec ps = io::parse_spec(spec);
+    const StateSpace Gs = series(series(ps.W1, G), ps.W2);
+    const StateSpace fb = four_block(Gs, Kinf);
+    const double lb = grid_norm(fb, dense_grid({&fb}, 3000));
+    const double upper = out["achieved_norm_upper"].get<double>();
+    INFO("grid lower bound " << lb << ", printed upper " << upper << ", gamma " << gamma << ", lb/upper - 1 = "
+                             << lb / upper - 1.0 << ", upper/gamma - 1 = " << upper / gamma - 1.0);
+    const bool norm_ok = upper <= gamma * (1.0 + 1e-8) && lb <= upper * (1.0 + 1e-9);
+    CHECK(norm_ok);
+    ok = ok && norm_ok;
+
+    // 3. Q (SISO): printed state space, zpk and tf against Eq. (9), K (K - G^-1)^-1, pointwise
+    //    from the test's own plant and the printed K. 1e-5 relative or 1e-8 of the peak (the
+    //    tool's own check uses 1e-6 / 1e-9 on Eq. (10); a looser bound here keeps the two
+    //    independent without flagging rounding).
+    if (!mimo) {
+        const StateSpace Q = ss_of(out["Q"]["ss"]);
+        bool stable = true;
+        for (Index i = 0; i < Q.nx(); ++i) stable = stable && Q.poles()[i].real() < 0.0;
+        // zpk and tf may be omitted (null, with the reason) when they do not reproduce the ss
+        const bool has_zpk = !out["Q"]["zpk"].is_null();
+        if (!has_zpk) {
+            CHECK(out["Q"].contains("zpk_omitted"));
+            ++t.zpk_omitted;
+        }
+        std::vector<cd> zz, pp;
+        if (has_zpk) {
+            for (const auto& p : out["Q"]["zpk"]["p"]) stable = stable && p[0].get<double>() < 0.0;
+            for (const auto& x : out["Q"]["zpk"]["z"]) zz.emplace_back(x[0].get<double>(), x[1].get<double>());
+            for (const auto& x : out["Q"]["zpk"]["p"]) pp.emplace_back(x[0].get<double>(), x[1].get<double>());
+        }
+        CHECK(stable);
+        const Zpk qz(zz, pp, has_zpk ? out["Q"]["zpk"]["k"].get<double>() : 0.0);
+        const FrequencyResponse fq(Q), fg(G), fk(K);
+        const std::vector<double> w = dense_grid({&G, &K, &Q}, 300);
+        std::vector<cd> ref(w.size());
+        double peak = 0.0;
+        for (std::size_t k = 0; k < w.size(); ++k) {
+            const cd g = fg.at(w[k])(0, 0), kk = fk.at(w[k])(0, 0);
+            ref[k] = kk / (kk - 1.0 / g);  // Eq. (9) with N^-1 M = G^-1
+            if (std::isfinite(std::abs(ref[k]))) peak = std::max(peak, std::abs(ref[k]));
+        }
+        // rounding of evaluating the printed Q and the reference (G, K) from their realizations:
+        // first-order bounds (verify::evaluation_rounding_bound), propagated through Eq. (9)
+        const std::vector<double> bq = verify::evaluation_rounding_bound(Q, w), bg = verify::evaluation_rounding_bound(G, w),
+                                  bk = verify::evaluation_rounding_bound(K, w);
+        double worst_ss = 0.0, worst_zpk = 0.0, at = 0.0;
+        for (std::size_t k = 0; k < w.size(); ++k) {
+            if (!std::isfinite(std::abs(ref[k]))) continue;
+            const cd g = fg.at(w[k])(0, 0), kk = fk.at(w[k])(0, 0);
+            const double rb = (std::abs(kk) * bg[k] + std::abs(g) * bk[k]) / std::norm(1.0 - kk * g);
+            const double allow = 1e-5 * std::abs(ref[k]) + 1e-8 * peak + rb;
+            const double allow_ss = allow + bq[k];
+            const double es = std::abs(evalfr(Q, cd(0.0, w[k]))(0, 0) - ref[k]) / allow_ss;  // dense LU route
+            const double ez = has_zpk ? std::abs(qz(cd(0.0, w[k])) - ref[k]) / allow : 0.0;
+            if (es > worst_ss) worst_ss = es, at = w[k];
+            worst_zpk = std::max(worst_zpk, ez);
+        }
+        INFO("Q vs Eq. (9): worst ss " << worst_ss << " at " << at << " rad/s, worst zpk " << worst_zpk);
+        CHECK(worst_ss <= 1.0);
+        CHECK(worst_zpk <= 1.0);
+        ok = ok && stable && worst_ss <= 1.0 && worst_zpk <= 1.0;
+        // the printed DC gain is that of the printed Q
+        if (out["q_dc_gain_db"].is_number()) {
+            const double dc = 20.0 * std::log10(std::abs(fq.at(0.0)(0, 0)));
+            CHECK(out["q_dc_gain_db"].get<double>() == Approx(dc).margin(1e-9));
+        }
+    }
+    CHECK(out["verification"]["all_passed"].get<bool>());
+    if (!ok) ++t.invalid;
+}
+
+void run_suite(std::uint64_t first_seed, int count) {
+    Tally t;
+    for (int i = 0; i < count; ++i) run_one(first_seed + static_cast<std::uint64_t>(i), t);
+    WARN("random designs: " << t.accepted << " accepted, " << t.refused << " refused, " << t.invalid
+                            << " accepted but invalid; Q zpk omitted (not reproducing the ss) in " << t.zpk_omitted);
+    CHECK(t.invalid == 0);
+    // Refusing is allowed, refusing everything is not a design tool: these are ordinary
+    // well-posed plants and weights, and most must be designed. (Stiff plants and factors
+    // within 1e-6 of 1 may be refused; they are ~20 % of the draws.)
+    CHECK(t.accepted >= count * 6 / 10);
+}
+
+}  // namespace
+
+TEST_CASE("random designs: every printed result verified independently, or refused", "[random][cli]") {
+    run_suite(20261215, 60);
+}
+
+TEST_CASE("random designs, 1000 seeds", "[.slow][random]") { run_suite(1000000, 1000); }
