@@ -1,11 +1,20 @@
 #include "report/ledger.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <fstream>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <stdexcept>
+#include <vector>
 
 #include "core/error.hpp"
+#include "core/io_error.hpp"
 
 namespace dobshape::report {
 
@@ -95,18 +104,57 @@ void ClaimSet::write(const std::string& path) const {
 }
 
 void write_file_atomically(const std::string& path, const std::string& text) {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-        if (!f) throw std::runtime_error("cannot open '" + tmp + "' for writing");
-        f << text;
-        f.flush();
-        if (!f) throw std::runtime_error("cannot write '" + tmp + "'");
+    // A unique temporary file in the target's folder (mkstemp), so concurrent writers of the
+    // same path never share it and the final rename(2) stays within one file system (atomic:
+    // readers see the old file or a complete new one, never a mixture).
+    const std::filesystem::path target(path);
+    if (target.filename().empty()) throw IoError("'" + path + "': not a file name (ends with '/')");
+    std::string base = ".";  // built by appends: g++ 12 -O2 warns (-Wrestrict, a false positive) on "." + s + "..."
+    base += target.filename().string();
+    base += ".tmpXXXXXX";
+    std::string tmpl = (target.parent_path() / base).string();
+    std::vector<char> name(tmpl.begin(), tmpl.end());
+    name.push_back('\0');
+    const int fd = ::mkstemp(name.data());
+    if (fd < 0) {
+        const int e = errno;
+        throw IoError("cannot write '" + path + "': cannot create a temporary file beside it: " + std::strerror(e));
     }
-    if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-        std::remove(tmp.c_str());
-        throw std::runtime_error("cannot rename '" + tmp + "' to '" + path + "'");
+    const std::string tmp(name.data());
+    auto give_up = [&](const std::string& what, int e) {
+        ::unlink(tmp.c_str());
+        throw IoError(what + ": " + std::strerror(e));
+    };
+    // mkstemp creates the file 0600; give it the permissions of an ordinary new file
+    // (0666 minus the umask, as std::ofstream would).
+    const mode_t mask = ::umask(0);
+    ::umask(mask);
+    if (::fchmod(fd, 0666 & ~mask) != 0) {
+        const int e = errno;
+        ::close(fd);
+        give_up("cannot write '" + path + "': cannot set the permissions of its temporary file", e);
     }
+    const char* p = text.data();
+    std::size_t left = text.size();
+    while (left > 0) {
+        const ssize_t w = ::write(fd, p, left);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+            const int e = w < 0 ? errno : EIO;
+            ::close(fd);
+            give_up("cannot write '" + path + "'", e);
+        }
+        p += w;
+        left -= static_cast<std::size_t>(w);
+    }
+    // fsync before the rename: after a crash the new name refers to the complete contents.
+    if (::fsync(fd) != 0) {
+        const int e = errno;
+        ::close(fd);
+        give_up("cannot write '" + path + "' (fsync)", e);
+    }
+    if (::close(fd) != 0) give_up("cannot write '" + path + "' (close)", errno);
+    if (std::rename(tmp.c_str(), path.c_str()) != 0) give_up("cannot write '" + path + "': cannot rename its temporary file '" + tmp + "' to it", errno);
 }
 
 }  // namespace dobshape::report

@@ -57,8 +57,11 @@ private:
     std::vector<Claim> claims_;
 };
 
-/// Writes text to path through a temporary file and a rename.
-/// \throws std::runtime_error when the file cannot be written.
+/// Writes text to path through a unique temporary file in the same folder (mkstemp: concurrent
+/// writers of one path never collide), fsync and close checked, then rename(2): the path holds
+/// the old contents or the complete new ones, never a mixture. On any failure the temporary
+/// file is removed, so nothing is left behind.
+/// \throws IoError (a std::runtime_error) naming the file when it cannot be written.
 void write_file_atomically(const std::string& path, const std::string& text);
 
 }  // namespace dobshape::report
