@@ -1,13 +1,22 @@
 #include "io/spec.hpp"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
 #include <complex>
-#include <fstream>
-#include <sstream>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <vector>
 
+#include "core/io_error.hpp"
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
+
+// The JSON tree is destroyed iteratively (no recursion on deep trees) from nlohmann-json 3.10 on
+// (json_value::destroy flattens the tree onto a heap stack); older versions recurse.
+static_assert(NLOHMANN_JSON_VERSION_MAJOR > 3 || (NLOHMANN_JSON_VERSION_MAJOR == 3 && NLOHMANN_JSON_VERSION_MINOR >= 10),
+              "nlohmann-json >= 3.10 needed: its destructor does not recurse on deeply nested values");
 
 namespace dobshape::io {
 
@@ -20,11 +29,52 @@ using cd = std::complex<double>;
 
 std::string type_name(const json& j) { return j.type_name(); }
 
+/// A key as it appears in a message: JSON-quoted (control characters escaped, so a message stays
+/// one line), cut to 40 characters so that a megabyte-long key does not make a megabyte message.
+std::string key_quoted(const std::string& key) {
+    std::string q = json(key).dump(-1, ' ', false, json::error_handler_t::replace);
+    if (q.size() > 42) {
+        std::size_t cut = 40;
+        while (cut > 1 && (static_cast<unsigned char>(q[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
+        q = q.substr(0, cut) + "...\"";
+    }
+    return q;
+}
+
+/// A key as a field-path component: bare when it is a plain name, quoted otherwise.
+std::string path_key(const std::string& key) {
+    bool plain = !key.empty() && key.size() <= 40;
+    for (char c : key) plain = plain && (std::isalnum(static_cast<unsigned char>(c)) || c == '_');
+    return plain ? key : "[" + key_quoted(key) + "]";
+}
+
+std::string field(const std::string& parent, const std::string& key) {
+    return parent == "spec" ? path_key(key) : parent + "." + path_key(key);
+}
+
 double number(const json& j, const std::string& path) {
     if (!j.is_number()) fail(path, std::string("expected a number, got ") + type_name(j));
     const double v = j.get<double>();
     if (!std::isfinite(v)) fail(path, "not a finite number");
     return v;
+}
+
+/// A coefficient of a system (polynomial coefficient, root, gain, matrix entry): zero or of
+/// magnitude in [kMinMagnitude, kMaxMagnitude], so that the product and the ratio of any two
+/// accepted values are finite normal doubles (1e±300 < DBL_MAX ≈ 1.8e308); without the bound a
+/// finite 1e300 overflows in the first product (balancing, normalization) and the error
+/// surfaces later without a field name.
+double coefficient(const json& j, const std::string& path) {
+    const double v = number(j, path);
+    const double a = std::abs(v);
+    if (a != 0.0 && !(a >= limits::kMinMagnitude && a <= limits::kMaxMagnitude))
+        fail(path, "magnitude " + json(v).dump() + " outside the accepted range (zero or 1e-150 <= |x| <= 1e150, so "
+                   "that products and ratios of two coefficients cannot overflow)");
+    return v;
+}
+
+std::string count_limit(std::size_t n, std::size_t max, const char* what) {
+    return "has " + std::to_string(n) + " " + what + ", at most " + std::to_string(max);
 }
 
 const json& object_field(const json& obj, const char* key, const std::string& path) {
@@ -40,7 +90,7 @@ void only_fields(const json& obj, std::initializer_list<const char*> allowed, co
         if (!ok) {
             std::string list;
             for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string("\"") + a + "\"";
-            fail(path, "unknown field \"" + it.key() + "\" (allowed: " + list + ")");
+            fail(path, "unknown field " + key_quoted(it.key()) + " (allowed: " + list + ")");
         }
     }
 }
@@ -48,21 +98,26 @@ void only_fields(const json& obj, std::initializer_list<const char*> allowed, co
 std::vector<double> number_array(const json& j, const std::string& path, bool allow_empty) {
     if (!j.is_array()) fail(path, std::string("expected an array of numbers, got ") + type_name(j));
     if (!allow_empty && j.empty()) fail(path, "must not be empty");
+    // a polynomial of degree kMaxStates is the longest whose realization fits the state limit
+    if (j.size() > limits::kMaxStates + 1)
+        fail(path, count_limit(j.size(), limits::kMaxStates + 1, "coefficients") + " (degree " +
+                       std::to_string(limits::kMaxStates) + ", the state limit)");
     std::vector<double> v;
     v.reserve(j.size());
-    for (std::size_t i = 0; i < j.size(); ++i) v.push_back(number(j[i], path + "[" + std::to_string(i) + "]"));
+    for (std::size_t i = 0; i < j.size(); ++i) v.push_back(coefficient(j[i], path + "[" + std::to_string(i) + "]"));
     return v;
 }
 
 std::vector<cd> root_array(const json& j, const std::string& path) {
     if (!j.is_array()) fail(path, std::string("expected an array of roots, got ") + type_name(j));
+    if (j.size() > limits::kMaxStates) fail(path, count_limit(j.size(), limits::kMaxStates, "roots") + " (the state limit)");
     std::vector<cd> r;
     for (std::size_t i = 0; i < j.size(); ++i) {
         const std::string p = path + "[" + std::to_string(i) + "]";
         if (j[i].is_number()) {
-            r.emplace_back(number(j[i], p), 0.0);
+            r.emplace_back(coefficient(j[i], p), 0.0);
         } else if (j[i].is_array() && j[i].size() == 2) {
-            r.emplace_back(number(j[i][0], p + "[0]"), number(j[i][1], p + "[1]"));
+            r.emplace_back(coefficient(j[i][0], p + "[0]"), coefficient(j[i][1], p + "[1]"));
         } else {
             fail(p, "expected a number or [re, im]");
         }
@@ -70,14 +125,17 @@ std::vector<cd> root_array(const json& j, const std::string& path) {
     return r;
 }
 
-/// A matrix given as an array of rows; `rows`/`cols` < 0 means "not yet known".
-MatrixXd matrix(const json& j, const std::string& path) {
+/// A matrix given as an array of rows, at most max_rows x max_cols (checked before anything
+/// is allocated).
+MatrixXd matrix(const json& j, const std::string& path, std::size_t max_rows, std::size_t max_cols) {
     if (!j.is_array()) fail(path, std::string("expected an array of rows, got ") + type_name(j));
+    if (j.size() > max_rows) fail(path, count_limit(j.size(), max_rows, "rows"));
     const Index r = static_cast<Index>(j.size());
     Index c = -1;
     for (std::size_t i = 0; i < j.size(); ++i) {
         const std::string p = path + "[" + std::to_string(i) + "]";
         if (!j[i].is_array()) fail(p, std::string("expected a row (array of numbers), got ") + type_name(j[i]));
+        if (j[i].size() > max_cols) fail(p, count_limit(j[i].size(), max_cols, "entries"));
         const Index ci = static_cast<Index>(j[i].size());
         if (c < 0) c = ci;
         else if (ci != c)
@@ -87,8 +145,8 @@ MatrixXd matrix(const json& j, const std::string& path) {
     MatrixXd M(r, c);
     for (Index i = 0; i < r; ++i)
         for (Index k = 0; k < c; ++k)
-            M(i, k) = number(j[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)],
-                             path + "[" + std::to_string(i) + "][" + std::to_string(k) + "]");
+            M(i, k) = coefficient(j[static_cast<std::size_t>(i)][static_cast<std::size_t>(k)],
+                                  path + "[" + std::to_string(i) + "][" + std::to_string(k) + "]");
     return M;
 }
 
@@ -98,6 +156,10 @@ auto named(const std::string& path, F&& f) -> decltype(f()) {
     try {
         return f();
     } catch (const InvalidArgument& e) {
+        // NaN/Inf can only come from overflow here: every coefficient was checked finite
+        if (std::string(e.what()).find("NaN or Inf") != std::string::npos)
+            fail(path, std::string("the realization overflows: the coefficients are too far apart in magnitude (") +
+                           e.what() + ")");
         fail(path, e.what());
     } catch (const NumericalFailure& e) {
         fail(path, std::string("cannot be realized: ") + e.what());
@@ -126,7 +188,7 @@ StateSpace parse_zpk(const json& j, const std::string& path) {
     only_fields(j, {"z", "p", "k"}, path);
     std::vector<cd> z = j.contains("z") ? root_array(j["z"], path + ".z") : std::vector<cd>{};
     std::vector<cd> p = root_array(object_field(j, "p", path), path + ".p");
-    const double k = number(object_field(j, "k", path), path + ".k");
+    const double k = coefficient(object_field(j, "k", path), path + ".k");
     if (z.size() > p.size())
         fail(path, "improper: " + std::to_string(z.size()) + " zeros but only " + std::to_string(p.size()) + " poles");
     if (k == 0.0) return StateSpace::gain(MatrixXd::Zero(1, 1));
@@ -136,10 +198,11 @@ StateSpace parse_zpk(const json& j, const std::string& path) {
 StateSpace parse_ss(const json& j, const std::string& path) {
     if (!j.is_object()) fail(path, std::string("expected an object {\"A\", \"B\", \"C\", \"D\"}, got ") + type_name(j));
     only_fields(j, {"A", "B", "C", "D"}, path);
-    MatrixXd A = matrix(object_field(j, "A", path), path + ".A");
-    MatrixXd B = matrix(object_field(j, "B", path), path + ".B");
-    MatrixXd C = matrix(object_field(j, "C", path), path + ".C");
-    MatrixXd D = matrix(object_field(j, "D", path), path + ".D");
+    using limits::kMaxChannels, limits::kMaxStates;
+    MatrixXd A = matrix(object_field(j, "A", path), path + ".A", kMaxStates, kMaxStates);
+    MatrixXd B = matrix(object_field(j, "B", path), path + ".B", kMaxStates, kMaxChannels);
+    MatrixXd C = matrix(object_field(j, "C", path), path + ".C", kMaxChannels, kMaxStates);
+    MatrixXd D = matrix(object_field(j, "D", path), path + ".D", kMaxChannels, kMaxChannels);
     if (D.rows() == 0 || D.cols() == 0) fail(path + ".D", "must have at least one row and one column");
     const Index n = A.rows();
     if (A.cols() != n) fail(path + ".A", "must be square, got " + std::to_string(A.rows()) + "x" + std::to_string(A.cols()));
@@ -156,27 +219,40 @@ StateSpace parse_ss(const json& j, const std::string& path) {
     return named(path, [&] { return StateSpace(A, B, C, D); });
 }
 
-SystemSpec parse_siso_entry(const json& j, const std::string& path) {
+SystemSpec parse_system_at(const json& j, const std::string& path, int nesting);
+
+SystemSpec parse_siso_entry(const json& j, const std::string& path, int nesting) {
     if (j.is_object() && (j.contains("num") || j.contains("den"))) return {parse_tf(j, path), "tf"};
-    SystemSpec s = parse_system(j, path);
+    SystemSpec s = parse_system_at(j, path, nesting);
     if (s.ss.nu() != 1 || s.ss.ny() != 1)
         fail(path, "a tf_matrix entry must be SISO, got " + std::to_string(s.ss.ny()) + "x" + std::to_string(s.ss.nu()));
     return s;
 }
 
-StateSpace parse_tf_matrix(const json& j, const std::string& path) {
+StateSpace parse_tf_matrix(const json& j, const std::string& path, int nesting) {
+    using limits::kMaxChannels, limits::kMaxStates;
     if (!j.is_array() || j.empty()) fail(path, "expected a non-empty array of rows of SISO entries");
+    if (j.size() > kMaxChannels) fail(path, count_limit(j.size(), kMaxChannels, "rows (outputs)"));
     std::size_t cols = 0;
+    // every entry carries its own states until minreal(): their sum is bounded before any of
+    // the (dense, quadratic in the order) stacking is done
+    std::size_t states = 0;
     StateSpace G;
     for (std::size_t i = 0; i < j.size(); ++i) {
         const std::string pr = path + "[" + std::to_string(i) + "]";
         if (!j[i].is_array() || j[i].empty()) fail(pr, "expected a non-empty row of SISO entries");
+        if (j[i].size() > kMaxChannels) fail(pr, count_limit(j[i].size(), kMaxChannels, "entries (inputs)"));
         if (i == 0) cols = j[i].size();
         else if (j[i].size() != cols)
             fail(pr, "row has " + std::to_string(j[i].size()) + " entries, row 0 has " + std::to_string(cols));
         StateSpace row;
         for (std::size_t k = 0; k < cols; ++k) {
-            const StateSpace e = parse_siso_entry(j[i][k], pr + "[" + std::to_string(k) + "]").ss;
+            const std::string pe = pr + "[" + std::to_string(k) + "]";
+            const StateSpace e = parse_siso_entry(j[i][k], pe, nesting + 1).ss;
+            states += static_cast<std::size_t>(e.nx());
+            if (states > kMaxStates)
+                fail(pe, "the entries up to here have " + std::to_string(states) + " states in all, at most " +
+                             std::to_string(kMaxStates) + " (the state limit, before the minimal realization)");
             // hstack sums the outputs over stacked inputs: [G_i0 G_i1 ...]
             row = k == 0 ? e : hstack(row, e);
         }
@@ -189,6 +265,12 @@ StateSpace parse_tf_matrix(const json& j, const std::string& path) {
 
 void check_system_sane(const StateSpace& G, const std::string& path) {
     if (G.nu() == 0 || G.ny() == 0) fail(path, "empty system (no inputs or outputs)");
+    if (static_cast<std::size_t>(G.nx()) > limits::kMaxStates)
+        fail(path, count_limit(static_cast<std::size_t>(G.nx()), limits::kMaxStates, "states"));
+    if (static_cast<std::size_t>(G.nu()) > limits::kMaxChannels)
+        fail(path, count_limit(static_cast<std::size_t>(G.nu()), limits::kMaxChannels, "inputs"));
+    if (static_cast<std::size_t>(G.ny()) > limits::kMaxChannels)
+        fail(path, count_limit(static_cast<std::size_t>(G.ny()), limits::kMaxChannels, "outputs"));
 }
 
 StateSpace diagonal_repeat(const StateSpace& W, Index n) {
@@ -205,7 +287,12 @@ StateSpace weight(const json& j, const char* name, Index n, bool& given) {
     given = true;
     const std::string path = name;
     StateSpace W = parse_system(j[name], path).ss;
-    if (W.nu() == 1 && W.ny() == 1 && n > 1) return diagonal_repeat(W, n);
+    if (W.nu() == 1 && W.ny() == 1 && n > 1) {
+        const std::size_t states = static_cast<std::size_t>(W.nx()) * static_cast<std::size_t>(n);
+        if (states > limits::kMaxStates)
+            fail(path, "repeated on the " + std::to_string(n) + " channels it " + count_limit(states, limits::kMaxStates, "states"));
+        return diagonal_repeat(W, n);
+    }
     if (W.nu() != n || W.ny() != n)
         fail(path, "must be " + std::to_string(n) + "x" + std::to_string(n) + " (or SISO) to match the plant, got " +
                        std::to_string(W.ny()) + "x" + std::to_string(W.nu()));
@@ -214,24 +301,35 @@ StateSpace weight(const json& j, const char* name, Index n, bool& given) {
 
 }  // namespace
 
-SystemSpec parse_system(const json& j, const std::string& path) {
+namespace {
+
+SystemSpec parse_system_at(const json& j, const std::string& path, int nesting) {
+    // tf_matrix entries are systems themselves; the bound keeps the recursion (and the
+    // realizations it stacks) shallow whatever the input, JSON document or text
+    if (nesting > limits::kMaxSystemNesting)
+        fail(path, "systems nested deeper than " + std::to_string(limits::kMaxSystemNesting) +
+                       " levels (a tf_matrix entry that is a tf_matrix ...)");
     if (!j.is_object())
         fail(path, std::string("expected a system object {\"tf\"|\"zpk\"|\"ss\"|\"tf_matrix\": ...}, got ") + type_name(j));
     if (j.size() != 1)
         fail(path, "expected exactly one of \"tf\", \"zpk\", \"ss\", \"tf_matrix\", got " + std::to_string(j.size()) + " fields");
     const std::string key = j.begin().key();
     const json& v = j.begin().value();
-    const std::string p = path + "." + key;
+    const std::string p = path + "." + path_key(key);
     SystemSpec s;
     s.form = key;
     if (key == "tf") s.ss = parse_tf(v, p);
     else if (key == "zpk") s.ss = parse_zpk(v, p);
     else if (key == "ss") s.ss = parse_ss(v, p);
-    else if (key == "tf_matrix") s.ss = parse_tf_matrix(v, p);
-    else fail(path, "unknown system form \"" + key + "\" (expected \"tf\", \"zpk\", \"ss\" or \"tf_matrix\")");
+    else if (key == "tf_matrix") s.ss = parse_tf_matrix(v, p, nesting);
+    else fail(path, "unknown system form " + key_quoted(key) + " (expected \"tf\", \"zpk\", \"ss\" or \"tf_matrix\")");
     check_system_sane(s.ss, path);
     return s;
 }
+
+}  // namespace
+
+SystemSpec parse_system(const json& j, const std::string& path) { return parse_system_at(j, path, 1); }
 
 DesignSpec parse_spec(const json& j) {
     if (!j.is_object()) fail("spec", std::string("expected a JSON object, got ") + type_name(j));
@@ -244,42 +342,202 @@ DesignSpec parse_spec(const json& j) {
     d.plant_form = plant.form;
     d.W1 = weight(j, "W1", d.plant.nu(), d.W1_given);
     d.W2 = weight(j, "W2", d.plant.ny(), d.W2_given);
+    const std::size_t shaped = static_cast<std::size_t>(d.plant.nx() + d.W1.nx() + d.W2.nx());
+    if (shaped == 0)
+        fail("plant", "a static gain (no states) with static weights: the shaped plant W2 G W1 has no dynamics to design "
+                      "for (give the plant or a weight dynamics)");
+    if (shaped > limits::kMaxStates)
+        fail("spec", "plant, W1 and W2 have " + std::to_string(shaped) + " states in all (the shaped plant W2 G W1), at most " +
+                         std::to_string(limits::kMaxStates));
     if (j.contains("gamma_factor")) {
         d.gamma_factor = number(j["gamma_factor"], "gamma_factor");
         if (!(d.gamma_factor >= 1.0)) fail("gamma_factor", "must be >= 1 (gamma = factor * gamma_min), got " + j["gamma_factor"].dump());
+        if (!(d.gamma_factor <= limits::kMaxGammaFactor))
+            fail("gamma_factor", "must be <= 1000 (gamma = factor * gamma_min; beyond, the design is its gamma -> infinity "
+                                 "limit), got " + j["gamma_factor"].dump());
     }
     if (j.contains("sample_rate_hz")) {
         const double f = number(j["sample_rate_hz"], "sample_rate_hz");
         if (!(f > 0.0)) fail("sample_rate_hz", "must be > 0, got " + j["sample_rate_hz"].dump());
+        if (!(f >= limits::kMinSampleRateHz && f <= limits::kMaxSampleRateHz))
+            fail("sample_rate_hz", "must be within [0.001, 1e9] Hz (1 mHz to 1 GHz, the range the discretization and its "
+                                   "frequency grids are made for), got " + j["sample_rate_hz"].dump());
         d.sample_rate_hz = f;
     }
     return d;
 }
 
-DesignSpec parse_spec_text(std::string_view text) {
-    json j;
-    try {
-        j = json::parse(text.begin(), text.end());
-    } catch (const json::parse_error& e) {
-        throw InvalidArgument(std::string("spec: malformed JSON: ") + e.what());
-    } catch (const json::out_of_range& e) {  // e.g. 1e999: overflows a double
-        throw InvalidArgument(std::string("spec: not a finite number in the JSON text: ") + e.what());
-    } catch (const json::exception& e) {
-        throw InvalidArgument(std::string("spec: malformed JSON: ") + e.what());
+namespace {
+
+/// Builds the JSON tree from nlohmann's SAX events, refusing during the parse, before any big
+/// structure exists: nesting deeper than kMaxJsonDepth (the tree stays shallow, so nothing
+/// that walks it recursively can overflow the stack) and a key repeated in an object (JSON
+/// parsers disagree on which copy wins; json::parse keeps the last one silently).
+/// The tree is built as nlohmann's own DOM parser does: a stack of the open containers, each
+/// pointing into its parent, which grows no further while the child is open.
+class SpecBuilder {
+public:
+    explicit SpecBuilder(json& root) : root_(root) {}
+
+    bool null() { return add(json(nullptr)); }
+    bool boolean(bool b) { return add(json(b)); }
+    bool number_integer(json::number_integer_t v) { return add(json(v)); }
+    bool number_unsigned(json::number_unsigned_t v) { return add(json(v)); }
+    bool number_float(json::number_float_t v, const json::string_t&) { return add(json(v)); }
+    bool string(json::string_t& v) { return add(json(std::move(v))); }
+    bool binary(json::binary_t& v) { return add(json::binary(std::move(v))); }  // not produced by JSON text
+    bool start_object(std::size_t) { return open(json::object()); }
+    bool start_array(std::size_t) { return open(json::array()); }
+    bool end_object() { return close(); }
+    bool end_array() { return close(); }
+    bool key(json::string_t& k) {
+        Level& top = stack_.back();
+        if (top.node->contains(k)) return refuse(top.path + ": duplicate key " + key_quoted(k) + " (each key may appear once)");
+        key_ = std::move(k);
+        return true;
     }
-    return parse_spec(j);
+    bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& e) {
+        // 406: a number that overflows a double (1e999); json gives no other way to write Inf
+        const std::string what = e.id == 406 ? "not a finite number in the JSON text" : "malformed JSON";
+        return refuse("spec: " + what + " at byte " + std::to_string(position) + ": " + e.what());
+    }
+
+    const std::string& error() const { return error_; }
+
+private:
+    struct Level {
+        json* node;
+        std::string path;
+    };
+
+    std::string child_path() const {
+        if (stack_.empty()) return "spec";
+        const Level& top = stack_.back();
+        if (top.node->is_object()) return field(top.path, key_);
+        return top.path + "[" + std::to_string(top.node->size()) + "]";
+    }
+    json* insert(json&& v) {
+        if (stack_.empty()) {
+            root_ = std::move(v);
+            return &root_;
+        }
+        json& top = *stack_.back().node;
+        if (top.is_object()) {
+            json& slot = top[key_];
+            slot = std::move(v);
+            return &slot;
+        }
+        top.push_back(std::move(v));
+        return &top.back();
+    }
+    bool add(json&& v) {
+        insert(std::move(v));
+        return true;
+    }
+    bool open(json&& container) {
+        std::string p = child_path();
+        if (stack_.size() >= limits::kMaxJsonDepth)
+            return refuse(p + ": JSON arrays/objects nested deeper than " + std::to_string(limits::kMaxJsonDepth) + " levels");
+        json* n = insert(std::move(container));
+        stack_.push_back({n, std::move(p)});
+        return true;
+    }
+    bool close() {
+        stack_.pop_back();
+        return true;
+    }
+    bool refuse(std::string what) {
+        if (error_.empty()) error_ = std::move(what);
+        return false;
+    }
+
+    json& root_;
+    std::vector<Level> stack_;
+    std::string key_;
+    std::string error_;
+};
+
+/// Length of the valid UTF-8 sequence at text[i] (RFC 3629: no overlong forms, no surrogates,
+/// at most U+10FFFF), 0 when invalid.
+std::size_t utf8_length(std::string_view t, std::size_t i) {
+    const auto b = [&](std::size_t k) { return static_cast<unsigned char>(t[k]); };
+    const unsigned char c = b(i);
+    if (c < 0x80) return 1;
+    std::size_t n = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) n = 2;
+    else if (c == 0xE0) n = 3, lo = 0xA0;
+    else if (c >= 0xE1 && c <= 0xEC) n = 3;
+    else if (c == 0xED) n = 3, hi = 0x9F;
+    else if (c >= 0xEE && c <= 0xEF) n = 3;
+    else if (c == 0xF0) n = 4, lo = 0x90;
+    else if (c >= 0xF1 && c <= 0xF3) n = 4;
+    else if (c == 0xF4) n = 4, hi = 0x8F;
+    else return 0;
+    if (i + n > t.size()) return 0;
+    if (b(i + 1) < lo || b(i + 1) > hi) return 0;
+    for (std::size_t k = 2; k < n; ++k)
+        if (b(i + k) < 0x80 || b(i + k) > 0xBF) return 0;
+    return n;
 }
 
+}  // namespace
+
+json parse_spec_json(std::string_view text) {
+    // A NUL ends the text for C-string readers and is never valid JSON; bytes after it would
+    // otherwise be silently ignored by some readers. Refuse it wherever it is.
+    const std::size_t nul = text.find('\0');
+    if (nul != std::string_view::npos)
+        throw InvalidArgument("spec: NUL byte at byte " + std::to_string(nul) + " (a JSON text has none; binary file?)");
+    for (std::size_t i = 0; i < text.size();) {
+        const std::size_t n = utf8_length(text, i);
+        if (n == 0) throw InvalidArgument("spec: invalid UTF-8 at byte " + std::to_string(i) + " (JSON text is UTF-8)");
+        i += n;
+    }
+    if (text.find_first_not_of(" \t\r\n") == std::string_view::npos)
+        throw InvalidArgument("spec: malformed JSON: the text is empty (expected a JSON object)");
+    json j;
+    SpecBuilder b(j);
+    const bool ok = json::sax_parse(text.begin(), text.end(), &b);
+    if (!ok || !b.error().empty()) throw InvalidArgument(b.error().empty() ? "spec: malformed JSON" : b.error());
+    return j;
+}
+
+DesignSpec parse_spec_text(std::string_view text) { return parse_spec(parse_spec_json(text)); }
+
 DesignSpec load_spec_file(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InvalidArgument(path + ": cannot open the spec file");
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw InvalidArgument(path + ": cannot read the spec file");
+    namespace fs = std::filesystem;
+    std::error_code ec;
+    const fs::file_status st = fs::status(path, ec);
+    if (fs::is_directory(st)) throw InvalidArgument(path + ": is a directory, not a spec file");
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) {
+        const int e = errno;
+        throw InvalidArgument(path + ": cannot open the spec file: " + std::strerror(e));
+    }
+    // Read at most kMaxSpecBytes + 1 bytes: a bigger file (or an endless device such as
+    // /dev/zero) is refused without reading it all.
+    std::string text;
+    char buf[65536];
+    bool read_error = false;
+    while (text.size() <= limits::kMaxSpecBytes) {
+        const std::size_t n = std::fread(buf, 1, sizeof buf, f);
+        text.append(buf, n);
+        if (n < sizeof buf) {
+            read_error = std::ferror(f) != 0;
+            break;
+        }
+    }
+    const int e = errno;
+    std::fclose(f);
+    if (read_error) throw IoError(path + ": cannot read the spec file: " + std::strerror(e));
+    if (text.size() > limits::kMaxSpecBytes)
+        throw InvalidArgument(path + ": larger than " + std::to_string(limits::kMaxSpecBytes >> 20) +
+                              " MiB, the limit for a spec file");
     try {
-        return parse_spec_text(ss.str());
-    } catch (const InvalidArgument& e) {
-        throw InvalidArgument(path + ": " + e.what());
+        return parse_spec_text(text);
+    } catch (const InvalidArgument& ex) {
+        throw InvalidArgument(path + ": " + ex.what());
     }
 }
 

@@ -26,6 +26,7 @@
 ///
 /// Cost: linear in the size of the text, plus one sectioned realization (to_ss) per SISO
 /// entry and one minreal() for a tf_matrix.
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -35,6 +36,41 @@
 #include "lti/state_space.hpp"
 
 namespace dobshape::io {
+
+/// Limits on a spec, each with its reason. Beyond them a spec is refused with a message naming
+/// the field, before any large allocation or deep recursion.
+namespace limits {
+/// Size of the spec text: the largest spec within the limits below (three ss systems of 100
+/// states and 32 channels, 17 significant digits) is about 1.5 MB; 16 MiB leaves room for
+/// formatting and comments while keeping the parsed tree to a few hundred MB at most.
+inline constexpr std::size_t kMaxSpecBytes = std::size_t{16} << 20;
+/// Nesting of JSON arrays/objects: a valid spec nests about 8 levels (spec, plant, tf_matrix,
+/// row, entry, zpk, p, [re, im]) plus 3 per nested tf_matrix; 64 is ample, and keeps every
+/// recursive walk of the tree (copies, dump, ==) far from the stack limit.
+inline constexpr std::size_t kMaxJsonDepth = 64;
+/// tf_matrix entries are systems and may be tf_matrix themselves: at most 4 systems deep
+/// (1 = plant/W1/W2 itself), which no sensible spec needs more than twice.
+inline constexpr int kMaxSystemNesting = 4;
+/// States of one system and of the shaped plant W2 G W1 together: the design runs dense
+/// O(n³) Schur/eigen solvers on Hamiltonians of order 2n and an H∞-norm bisection on the closed
+/// loop; a 100-state plant took 24 s (measured, loaded 2-core machine; the time grows as n³),
+/// and 100 is far above the orders of practical DOB plants and weights (the paper's: 4 + 2 + 1).
+inline constexpr std::size_t kMaxStates = 100;
+/// Inputs or outputs of one system (also rows/columns of a tf_matrix).
+inline constexpr std::size_t kMaxChannels = 32;
+/// Coefficients, roots, gains and matrix entries are zero or have a magnitude within
+/// [1e-150, 1e150]: the product and the ratio of any two are finite normal doubles.
+inline constexpr double kMaxMagnitude = 1e150;
+inline constexpr double kMinMagnitude = 1e-150;
+/// gamma_factor <= 1000: γ² enters the controller formulas (Eq. 14); far above γ_min the
+/// design is its γ → ∞ limit to all printed digits, and nothing larger is useful.
+inline constexpr double kMaxGammaFactor = 1e3;
+/// sample_rate_hz within [1 mHz, 1 GHz]: the discretization (Tustin, ZOH) and the frequency
+/// grids up to Nyquist (log10 of π·f) are made for rates in this range, which covers every
+/// digital DOB implementation (kHz to MHz) with decades to spare.
+inline constexpr double kMinSampleRateHz = 1e-3;
+inline constexpr double kMaxSampleRateHz = 1e9;
+}  // namespace limits
 
 /// A parsed `<system>`: its realization and, for SISO inputs, whether it was given as a
 /// transfer function / zpk (kept for the report only).
@@ -61,10 +97,18 @@ SystemSpec parse_system(const nlohmann::json& j, const std::string& path);
 /// Parses a whole spec (already JSON). \throws InvalidArgument naming the field.
 DesignSpec parse_spec(const nlohmann::json& j);
 
-/// Parses spec text. Malformed JSON is an InvalidArgument ("spec: malformed JSON at byte N: ...").
+/// Parses spec text into JSON, checking during the parse (SAX, before the tree is built) the
+/// nesting depth (limits::kMaxJsonDepth) and duplicate keys, and before it NUL bytes and
+/// UTF-8 validity. Malformed JSON is an InvalidArgument ("spec: malformed JSON at byte N: ...");
+/// the others name the byte offset or the field path ("plant: duplicate key \"tf\" ...").
+nlohmann::json parse_spec_json(std::string_view text);
+
+/// Parses spec text: parse_spec(parse_spec_json(text)).
 DesignSpec parse_spec_text(std::string_view text);
 
-/// Reads and parses a spec file. An unreadable file is an InvalidArgument naming the path.
+/// Reads and parses a spec file; every message starts with the path. A missing file, a
+/// directory, or a file larger than limits::kMaxSpecBytes is an InvalidArgument; a read error
+/// on an opened file is an IoError (core/io_error.hpp).
 DesignSpec load_spec_file(const std::string& path);
 
 /// JSON of a matrix as an array of rows ([] for a matrix without rows).
