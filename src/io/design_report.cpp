@@ -1,18 +1,25 @@
 #include "io/design_report.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cmath>
 #include <complex>
-#include <limits>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
+#include <limits>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 #include "analysis/dob_analysis.hpp"
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
 #include "core/error.hpp"
+#include "core/io_error.hpp"
 #include "io/result_json.hpp"
 #include "lti/discretize.hpp"
 #include "lti/interconnect.hpp"
@@ -161,18 +168,128 @@ std::string classical_baseline_section(const StateSpace& G, const StateSpace& K,
 
 bool have_gnuplot() { return std::system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
+/// s as one shell word: single quotes, each ' written as '\''.
+std::string shell_quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+/// s as a gnuplot single-quoted string ('' stands for ').
+std::string gnuplot_quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("''") : std::string(1, c);
+    return q + "'";
+}
+
+/// The report's output directory without trailing slashes ("out/" -> "out").
+std::filesystem::path clean_dir(const std::string& out_dir) {
+    std::string d = out_dir;
+    while (d.size() > 1 && d.back() == '/') d.pop_back();
+    return std::filesystem::path(d);
+}
+
+/// The report is written into a fresh private directory beside DIR (same parent, so renames
+/// stay within one file system); see write_design_report() for how it becomes DIR. The
+/// destructor removes it and any parent folders this run created unless commit() succeeded:
+/// a failed run leaves nothing behind.
+class StagingDir {
+public:
+    explicit StagingDir(const std::filesystem::path& out) : out_(out) {
+        namespace fs = std::filesystem;
+        std::error_code ec;
+        fs::path parent = out.parent_path();
+        if (parent.empty()) parent = ".";
+        for (fs::path p = parent; !p.empty() && !fs::exists(p, ec); p = p.parent_path()) created_.push_back(p);
+        for (auto it = created_.rbegin(); it != created_.rend(); ++it) {
+            if (!fs::create_directory(*it, ec) && ec) {
+                cleanup();
+                throw IoError(it->string() + ": cannot create the folder: " + ec.message());
+            }
+        }
+        std::string base = ".";  // built by appends: g++ 12 -O2 warns (-Wrestrict, a false positive) on "." + s + "..."
+        base += out.filename().string();
+        base += ".tmpXXXXXX";
+        std::string tmpl = (parent / base).string();
+        std::vector<char> name(tmpl.begin(), tmpl.end());
+        name.push_back('\0');
+        if (!::mkdtemp(name.data())) {
+            const int e = errno;
+            cleanup();
+            throw IoError(out.string() + ": cannot create a temporary folder beside it: " + std::strerror(e));
+        }
+        tmp_ = name.data();
+    }
+    StagingDir(const StagingDir&) = delete;
+    StagingDir& operator=(const StagingDir&) = delete;
+    ~StagingDir() {
+        if (!committed_) cleanup();
+    }
+    const std::filesystem::path& path() const { return tmp_; }
+
+    /// Moves the staged files to DIR: one rename(2) of the whole folder when DIR does not
+    /// exist; when it does (a second report into the same folder), one rename per file, each
+    /// atomic, then the staging folder is removed.
+    void commit() {
+        namespace fs = std::filesystem;
+        // mkdtemp makes the folder 0700; give it the permissions of an ordinary new folder
+        const mode_t mask = ::umask(0);
+        ::umask(mask);
+        if (::chmod(tmp_.c_str(), 0777 & ~mask) != 0)
+            throw IoError(out_.string() + ": cannot set the permissions of the report folder: " + std::strerror(errno));
+        std::error_code ec;
+        if (!fs::exists(out_, ec) && std::rename(tmp_.c_str(), out_.c_str()) == 0) {
+            committed_ = true;
+            return;
+        }
+        if (!fs::is_directory(out_, ec)) throw IoError(out_.string() + ": exists and is not a directory");
+        std::vector<fs::path> files;
+        for (const auto& e : fs::directory_iterator(tmp_, ec)) files.push_back(e.path());
+        if (ec) throw IoError(tmp_.string() + ": cannot list the staged report: " + ec.message());
+        // a folder in the way of a file would fail its rename halfway through: check all first
+        for (const fs::path& f : files)
+            if (fs::is_directory(out_ / f.filename(), ec))
+                throw IoError((out_ / f.filename()).string() + ": is a directory, in the way of the report file");
+        for (const fs::path& f : files)
+            if (std::rename(f.c_str(), (out_ / f.filename()).c_str()) != 0)
+                throw IoError((out_ / f.filename()).string() + ": cannot move the report file into place: " +
+                              std::strerror(errno));
+        committed_ = true;
+        fs::remove_all(tmp_, ec);
+    }
+
+private:
+    void cleanup() {
+        std::error_code ec;
+        if (!tmp_.empty()) std::filesystem::remove_all(tmp_, ec);
+        for (const auto& p : created_) std::filesystem::remove(p, ec);  // deepest first; only if empty
+    }
+    std::filesystem::path out_, tmp_;
+    std::vector<std::filesystem::path> created_;
+    bool committed_ = false;
+};
+
 }  // namespace
+
+const std::vector<std::string>& report_file_names() {
+    static const std::vector<std::string> names = {
+        "result.json", "loop_shapes.dat", "controller.dat", "sensitivity.dat", "q.dat", "step_disturbance.dat",
+        "baseline.dat", "baseline_step.dat", "report.md", "loop_shapes.png", "controller.png", "sensitivity.png", "q.png",
+        "step_disturbance.png", "baseline_sensitivity.png", "baseline_step.png"};
+    return names;
+}
 
 void write_design_report(const DesignSpec& spec, const std::string& spec_path, const std::string& out_dir,
                          std::ostream& progress) {
     namespace fs = std::filesystem;
     progress << "dobshape report: designing\n" << std::flush;
-    const DesignRun run = run_design(spec);
+    const DesignRun run = run_design(spec);  // before anything is created: a failed design writes nothing
     const nlohmann::json result = to_json(run);
     std::error_code ec;
-    fs::create_directories(out_dir, ec);
-    if (ec) throw std::runtime_error(out_dir + ": cannot create the output directory: " + ec.message());
-    const std::string d = out_dir + "/";
+    const fs::path out = clean_dir(out_dir);
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec)) throw InvalidArgument(out_dir + ": exists and is not a directory");
+    StagingDir staging(out);
+    const std::string d = staging.path().string() + "/";
     report::write_file_atomically(d + "result.json", result.dump(2) + "\n");
 
     progress << "dobshape report: frequency responses\n" << std::flush;
@@ -262,9 +379,9 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
             figs.push_back({"baseline_step", "set xlabel 's'; set ylabel 'y'; plot d.'baseline_step.dat' u 1:2 w l t 'loop-shaping DOB', '' u 1:3 w l t 'classical DOB'"});
         for (const Fig& f : figs) {
             const std::string png = d + f.name + ".png", tmp = d + "." + f.name + ".png.tmp", gp = d + "." + f.name + ".gp";
-            report::write_file_atomically(gp, "set terminal pngcairo size 800,500\nset output '" + tmp + "'\nset grid\nd = '" + d +
-                                                  "'\n" + f.script + "\n");
-            const std::string cmd = "gnuplot '" + gp + "' >/dev/null 2>&1";
+            report::write_file_atomically(gp, "set terminal pngcairo size 800,500\nset output " + gnuplot_quote(tmp) +
+                                                  "\nset grid\nd = " + gnuplot_quote(d) + "\n" + f.script + "\n");
+            const std::string cmd = "gnuplot " + shell_quote(gp) + " >/dev/null 2>&1";
             const bool ok = std::system(cmd.c_str()) == 0;
             fs::remove(gp, ec);
             if (ok) {
@@ -303,7 +420,8 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
        << (have_step ? ", step_disturbance.dat" : "") << (bfiles.sensitivity ? ", baseline.dat" : "")
        << (bfiles.step ? ", baseline_step.dat" : "") << ".\n";
     report::write_file_atomically(d + "report.md", md.str());
-    progress << "dobshape report: wrote " << out_dir << "/report.md\n";
+    staging.commit();
+    progress << "dobshape report: wrote " << (out / "report.md").string() << "\n";
 }
 
 }  // namespace dobshape::io
