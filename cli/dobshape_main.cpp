@@ -5,40 +5,149 @@
 //                                                    discrete Q-filter and controllers
 //   dobshape report SPEC.json --out DIR              result, data files, figures, Markdown
 //
-// Exit status: 0 success, 2 bad input (dobshape::InvalidArgument, a bad command line),
-// 1 numerical failure (dobshape::NumericalFailure). One message on stderr. Output files are
-// written through a temporary file and a rename, so a failed run leaves none behind.
+// Exit status (also in --help and README.md, "The design tool"):
+//   0  success
+//   1  numerical failure: the spec is well formed but has no design (dobshape::NumericalFailure),
+//      or an unexpected internal error (out of memory)
+//   2  bad input: a bad command line, or a spec that is missing, unreadable as a spec, malformed
+//      or out of range (dobshape::InvalidArgument); the message names the file and the field
+//   3  I/O error: the output cannot be written (full disk, closed stdout, missing folder,
+//      permissions) or the spec cannot be read after it was opened (dobshape::IoError)
+// One message line on stderr, "dobshape: <spec path>: <field>: ..." for spec errors. Output files
+// are written to a unique temporary file beside the target and renamed into place; `report`
+// writes into a private folder beside DIR and renames it at the end. A failed run leaves no
+// output behind, and --out never overwrites the spec itself.
 #include <CLI/CLI.hpp>
 
+#include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <new>
 #include <numbers>
 #include <string>
 
 #include "core/error.hpp"
+#include "core/io_error.hpp"
 #include "export/firmware.hpp"
+#include "io/design_report.hpp"
 #include "io/result_json.hpp"
 #include "io/spec.hpp"
 #include "report/ledger.hpp"
-#include "io/design_report.hpp"
 
 namespace {
 
 using namespace dobshape;
+namespace fs = std::filesystem;
+
+constexpr const char* kExitStatusHelp =
+    "Exit status: 0 success, 1 numerical failure (well-formed spec without a design), 2 bad input "
+    "(command line or spec; the message names the file and field), 3 I/O error (output cannot be written).";
+
+/// Messages stay one line and bounded: control characters (a newline in a file name or key)
+/// are shown as '?', and anything past 2000 bytes is cut at a whole UTF-8 character.
+std::string one_line(const std::string& what) {
+    std::string s;
+    for (char c : what) s += (static_cast<unsigned char>(c) < 0x20 || c == '\x7f') ? '?' : c;
+    if (s.size() > 2000) {
+        std::size_t cut = 2000;
+        while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;
+        s = s.substr(0, cut) + " ...";
+    }
+    return s;
+}
 
 int fail(int code, const std::string& what) {
-    std::cerr << "dobshape: " << what << "\n";
+    std::cerr << "dobshape: " << one_line(what) << "\n" << std::flush;
     return code;
+}
+
+bool starts_with(const std::string& s, const std::string& prefix) { return s.compare(0, prefix.size(), prefix) == 0; }
+
+/// Runs f, prefixing the spec path to messages of library errors that do not name it yet
+/// (run_design and export_design name the field, W1/W2, ..., but not the file).
+template <class F>
+auto for_spec(const std::string& spec_path, F&& f) -> decltype(f()) {
+    const std::string prefix = spec_path + ": ";
+    try {
+        return f();
+    } catch (const InvalidArgument& e) {
+        if (starts_with(e.what(), prefix)) throw;
+        throw InvalidArgument(prefix + e.what());
+    } catch (const NumericalFailure& e) {
+        throw NumericalFailure(prefix + "numerical failure: " + e.what());
+    }
+}
+
+/// True when `a` exists and is the same file as `b` (any spelling, symlink or hard link).
+bool same_file(const std::string& a, const std::string& b) {
+    std::error_code ec;
+    return fs::exists(a, ec) && fs::equivalent(a, b, ec) && !ec;
+}
+
+/// Checks a single-file --out before anything is computed.
+void check_out_file(const std::string& out, const std::string& spec_path) {
+    if (same_file(out, spec_path))
+        throw InvalidArgument("--out '" + out + "' is the spec file '" + spec_path + "' itself; refusing to overwrite it");
+    std::error_code ec;
+    if (fs::is_directory(out, ec)) throw InvalidArgument("--out '" + out + "' is a directory; expected a file name");
+    if (!out.empty() && out.back() == '/') throw InvalidArgument("--out '" + out + "' ends with '/'; expected a file name");
+    fs::path parent = fs::path(out).parent_path();
+    if (parent.empty()) parent = ".";
+    if (!fs::is_directory(parent, ec))
+        throw IoError("cannot write '" + out + "': the folder '" + parent.string() + "' does not exist");
+}
+
+/// Checks the report's --out DIR before anything is computed: not the spec, not an existing
+/// file, and not a folder holding the spec under a name the report writes (result.json, ...).
+void check_out_dir(const std::string& out, const std::string& spec_path) {
+    if (same_file(out, spec_path))
+        throw InvalidArgument("--out '" + out + "' is the spec file '" + spec_path + "' itself; refusing to overwrite it");
+    std::error_code ec;
+    if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+        throw InvalidArgument("--out '" + out + "' exists and is not a directory");
+    if (!fs::is_directory(out, ec)) return;
+    for (const std::string& name : io::report_file_names()) {
+        const std::string f = (fs::path(out) / name).string();
+        if (same_file(f, spec_path))
+            throw InvalidArgument("--out '" + out + "': the report would overwrite the spec file '" + spec_path + "' (as " +
+                                  name + "); choose another directory");
+    }
+}
+
+/// Writes text to stdout and checks that it got there (a full disk, /dev/full, a closed
+/// stdout all fail here, not silently).
+void write_stdout(const std::string& text) {
+    errno = 0;
+    std::cout << text << std::flush;
+    if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
+        const int e = errno;
+        throw IoError(std::string("cannot write the result to stdout") + (e ? std::string(": ") + std::strerror(e) : ""));
+    }
+}
+
+/// First non-option argument: the subcommand (the top level has only --help and --version,
+/// neither takes a value).
+const char* subcommand_word(int argc, char** argv) {
+    for (int i = 1; i < argc; ++i)
+        if (argv[i][0] != '-') return argv[i];
+    return nullptr;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    // Past a file-size limit (ulimit -f) write(2) fails with EFBIG instead of the process being
+    // killed by SIGXFSZ: the writer reports it as an I/O error (exit 3) and removes its temporary.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"dobshape: disturbance-observer design by H-infinity loop shaping (McFarlane-Glover).\n"
                  "Positive feedback everywhere: u = K y."};
     app.require_subcommand(1);
     app.set_version_flag("--version", "dobshape 0.1.0");
+    app.footer(kExitStatusHelp);
 
     std::string spec_path, out, format = "json";
     double prewarp_hz = 0.0;
@@ -47,6 +156,7 @@ int main(int argc, char** argv) {
                                                     "plant) and print the result as JSON");
     design->add_option("spec", spec_path, "design spec (JSON)")->required();
     design->add_option("--out", out, "write the result to FILE instead of stdout");
+    design->footer(kExitStatusHelp);
 
     CLI::App* exp = app.add_subcommand("export", "discretize the Q-filter and the controllers at the spec's sample rate "
                                                  "(Tustin) and write them as second-order sections and balanced state "
@@ -56,12 +166,19 @@ int main(int argc, char** argv) {
     exp->add_option("--out", out, "output file")->required();
     exp->add_option("--prewarp-hz", prewarp_hz, "Tustin prewarping frequency in Hz (default: none)")
         ->check(CLI::NonNegativeNumber);
+    exp->footer(kExitStatusHelp);
 
     CLI::App* rep = app.add_subcommand("report", "the design result plus data files, figures (gnuplot, if installed) "
                                                  "and a Markdown report in DIR; progress on stderr");
     rep->add_option("spec", spec_path, "design spec (JSON)")->required();
     rep->add_option("--out", out, "output directory (created)")->required();
+    rep->footer(kExitStatusHelp);
 
+    if (const char* sub = subcommand_word(argc, argv)) {
+        const std::string s = sub;
+        if (s != "design" && s != "export" && s != "report")
+            return fail(2, "unknown subcommand '" + s + "'; expected design, export or report (run with --help)");
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -70,28 +187,36 @@ int main(int argc, char** argv) {
     }
 
     try {
+        if (*rep) check_out_dir(out, spec_path);
+        else if (!out.empty()) check_out_file(out, spec_path);
         const io::DesignSpec spec = io::load_spec_file(spec_path);
         if (*design) {
-            const io::DesignRun run = io::run_design(spec);
+            const io::DesignRun run = for_spec(spec_path, [&] { return io::run_design(spec); });
             const std::string text = io::to_json(run).dump(2) + "\n";
-            if (out.empty()) std::cout << text << std::flush;
+            if (out.empty()) write_stdout(text);
             else report::write_file_atomically(out, text);
         } else if (*exp) {
             if (!spec.sample_rate_hz)
                 throw InvalidArgument(spec_path + ": sample_rate_hz: required by export (the discrete filters' rate)");
-            const io::DesignRun run = io::run_design(spec);
-            const firmware::Export e = firmware::export_design(run, 2.0 * std::numbers::pi * prewarp_hz);
-            const std::string text = format == "json" ? firmware::to_json(e).dump(2) + "\n" : firmware::to_c_header(e);
+            const std::string text = for_spec(spec_path, [&] {
+                const io::DesignRun run = io::run_design(spec);
+                const firmware::Export e = firmware::export_design(run, 2.0 * std::numbers::pi * prewarp_hz);
+                return format == "json" ? firmware::to_json(e).dump(2) + "\n" : firmware::to_c_header(e);
+            });
             report::write_file_atomically(out, text);
         } else if (*rep) {
-            io::write_design_report(spec, spec_path, out, std::cerr);
+            for_spec(spec_path, [&] { io::write_design_report(spec, spec_path, out, std::cerr); });
         }
     } catch (const InvalidArgument& e) {
         return fail(2, e.what());
+    } catch (const IoError& e) {
+        return fail(3, e.what());
     } catch (const NumericalFailure& e) {
-        return fail(1, std::string("numerical failure: ") + e.what());
-    } catch (const std::exception& e) {  // I/O errors from the atomic writer, allocation failure
         return fail(1, e.what());
+    } catch (const std::bad_alloc&) {
+        return fail(1, "out of memory");
+    } catch (const std::exception& e) {
+        return fail(1, std::string("internal error: ") + e.what());
     }
     return 0;
 }
