@@ -127,6 +127,8 @@ void write_stdout(const std::string& text) {
         const int e = errno;
         throw IoError(std::string("cannot write the result to stdout") + (e ? std::string(": ") + std::strerror(e) : ""));
     }
+    // close(2) can report a deferred write error (NFS, quotas); nothing is written to stdout after this
+    if (std::fclose(stdout) != 0) throw IoError(std::string("cannot write the result to stdout: ") + std::strerror(errno));
 }
 
 /// First non-option argument: the subcommand (the top level has only --help and --version,

@@ -4,6 +4,7 @@
 
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -12,11 +13,13 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "analysis/freqresp.hpp"
 #include "case_study.hpp"
 #include "design.hpp"
 #include "export/firmware.hpp"
+#include "io/design_report.hpp"
 #include "io/result_json.hpp"
 #include "io/spec.hpp"
 #include "synthesis/dob.hpp"
@@ -61,9 +64,10 @@ struct RunResult {
 };
 
 /// Runs the CLI through the shell with stderr captured in a file; returns the exit status.
-RunResult run_cli(const std::string& args, const std::string& tag) {
+/// `stdout_redirect` is the shell redirection of its stdout.
+RunResult run_cli(const std::string& args, const std::string& tag, const std::string& stdout_redirect = ">/dev/null") {
     const std::string err = (std::filesystem::temp_directory_path() / ("dobshape_test_" + tag + ".err")).string();
-    const std::string cmd = "'" + kCli + "' " + args + " >/dev/null 2>'" + err + "'";
+    const std::string cmd = "'" + kCli + "' " + args + " " + stdout_redirect + " 2>'" + err + "'";
     const int rc = std::system(cmd.c_str());
     RunResult r;
     r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -206,6 +210,8 @@ TEST_CASE("bad spec corpus: parser messages and CLI exit codes", "[cli][bad]") {
         CHECK(r.status == exit_code);
         CHECK(r.err.find(msg) != std::string::npos);
         CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+        // every spec-derived message names the file first
+        CHECK(r.err.rfind("dobshape: " + entry.path().string() + ": ", 0) == 0);
         CHECK(!std::filesystem::exists(out));
     }
     CHECK(n + 1 == static_cast<std::size_t>(expected.size()));  // +1: the _comment entry
@@ -261,4 +267,254 @@ TEST_CASE("export: Tustin sections and balanced form of the paper's Q and K, flo
     std::filesystem::remove(h);
     const json j = firmware::to_json(x);
     CHECK(j["filters"]["Q"]["sos_float"].size() == x.filters[0].sos.sections.size());
+}
+
+namespace {
+
+/// A fresh empty folder under the temporary directory, removed by the destructor.
+struct ScratchDir {
+    std::filesystem::path path;
+    explicit ScratchDir(const std::string& tag) : path(std::filesystem::temp_directory_path() / ("dobshape_cli_" + tag)) {
+        std::filesystem::remove_all(path);
+        std::filesystem::create_directories(path);
+    }
+    ~ScratchDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path, ec);
+    }
+    std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+/// Names in a folder (to check that nothing, not even a temporary file, was left behind).
+std::vector<std::string> listing(const std::filesystem::path& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) names.push_back(e.path().filename().string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+const std::string kPaperSpec = kSrc + "/paper_repro/paper_spec.json";
+
+}  // namespace
+
+TEST_CASE("spec parser: nesting depth is bounded before anything deep is built", "[cli][hostile]") {
+    SECTION("JSON text nested 10 000 and 1 000 000 deep: a clean refusal, no stack overflow") {
+        for (std::size_t depth : {std::size_t{10000}, std::size_t{1000000}}) {
+            std::string text = "{\"plant\": ";
+            for (std::size_t i = 0; i < depth; ++i) text += "{\"tf_matrix\": [[";
+            text += "{\"tf\": {\"num\": [1], \"den\": [1, 1]}}";
+            for (std::size_t i = 0; i < depth; ++i) text += "]]}";
+            text += "}";
+            CHECK_THROWS_WITH(io::parse_spec_text(text), Catch::Contains("nested deeper than 64 levels"));
+        }
+        CHECK_THROWS_WITH(io::parse_spec_text(std::string(100000, '[')), Catch::Contains("nested deeper than 64 levels"));
+    }
+    SECTION("a JSON document built deep in memory: destroyed without recursion, systems nesting refused") {
+        json sys = {{"tf", {{"num", {1}}, {"den", {1, 1}}}}};
+        for (int i = 0; i < 100000; ++i) {  // built with moves: O(1) per level, no recursive copy
+            json row = json::array(), rows = json::array(), outer = json::object();
+            row.push_back(std::move(sys));
+            rows.push_back(std::move(row));
+            outer["tf_matrix"] = std::move(rows);
+            sys = std::move(outer);
+        }
+        json spec = json::object();
+        spec["plant"] = std::move(sys);
+        CHECK_THROWS_WITH(io::parse_spec(spec), Catch::Contains("plant.tf_matrix[0][0].tf_matrix[0][0].tf_matrix[0][0]."
+                                                                "tf_matrix[0][0]: systems nested deeper than 4 levels"));
+    }  // spec destroyed here: nlohmann >= 3.10 flattens it iteratively (static_assert in spec.cpp)
+    SECTION("the CLI on a 10 000-deep tf_matrix file") {
+        ScratchDir dir("deep");
+        std::string text = "{\"plant\": ";
+        for (int i = 0; i < 10000; ++i) text += "{\"tf_matrix\": [[";
+        text += "{\"tf\": {\"num\": [1], \"den\": [1, 1]}}";
+        for (int i = 0; i < 10000; ++i) text += "]]}";
+        std::ofstream(dir / "deep.json") << text << "}\n";
+        const RunResult r = run_cli("design '" + (dir / "deep.json") + "'", "deep");
+        CHECK(r.status == 2);
+        CHECK(r.err.find("nested deeper than 64 levels") != std::string::npos);
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+    }
+}
+
+TEST_CASE("spec parser: duplicate keys, NUL bytes, UTF-8, limits", "[cli][hostile]") {
+    CHECK_THROWS_WITH(io::parse_spec_text(R"({"plant": {"tf": {"num": [1], "den": [1, 1]}}, "plant": {"tf": {"num": [1], "den": [1, 2]}}})"),
+                      "spec: duplicate key \"plant\" (each key may appear once)");
+    CHECK_THROWS_WITH(io::parse_spec_text(R"({"plant": {"ss": {"A": [[-1]], "B": [[1]], "C": [[1]], "D": [[0]], "A": [[-2]]}}})"),
+                      "plant.ss: duplicate key \"A\" (each key may appear once)");
+    CHECK_THROWS_WITH(io::parse_spec_text(R"({"plant": {"tf_matrix": [[{"num": [1], "num": [2], "den": [1, 1]}]]}})"),
+                      "plant.tf_matrix[0][0]: duplicate key \"num\" (each key may appear once)");
+    const std::string ok = R"({"plant": {"tf": {"num": [1], "den": [1, 1]}}})";
+    CHECK_NOTHROW(io::parse_spec_text(ok));
+    CHECK_THROWS_WITH(io::parse_spec_text(ok + std::string(1, '\0') + "garbage"), Catch::StartsWith("spec: NUL byte at byte 46"));
+    CHECK_THROWS_WITH(io::parse_spec_text(std::string(1, '\0') + ok), Catch::StartsWith("spec: NUL byte at byte 0"));
+    // invalid UTF-8 inside and outside strings, overlong form, surrogate, truncated sequence
+    for (const std::string& bad : {std::string("\xff"), std::string("\xc0\xaf"), std::string("\xed\xa0\x80"), std::string("\xe2\x82")}) {
+        CHECK_THROWS_WITH(io::parse_spec_text(R"({"comment": ")" + bad + R"(", "plant": 1})"),
+                          Catch::StartsWith("spec: invalid UTF-8 at byte 13"));
+    }
+    CHECK_NOTHROW(io::parse_spec_text(R"({"comment": "caf)" "\xc3\xa9 \xe2\x82\xac \xf0\x9f\x98\x80" R"(", "plant": {"tf": {"num": [1], "den": [1, 1]}}})"));
+    // magnitudes: 1e150 is accepted, 1e151 is not
+    CHECK_NOTHROW(io::parse_spec_text(R"({"plant": {"tf": {"num": [1e150], "den": [1, 1]}}})"));
+    CHECK_THROWS_WITH(io::parse_spec_text(R"({"plant": {"tf": {"num": [1e151], "den": [1, 1]}}})"),
+                      Catch::StartsWith("plant.tf.num[0]: magnitude 1e+151 outside the accepted range"));
+    CHECK_THROWS_WITH(io::parse_spec_text(R"({"plant": {"zpk": {"p": [[-1, 1e-200], [-1, -1e-200]], "k": 1}}})"),
+                      Catch::StartsWith("plant.zpk.p[0][1]: magnitude 1e-200"));
+    // sample rate range: the ends are accepted
+    CHECK_NOTHROW(io::parse_spec_text(R"({"plant": {"tf": {"num": [1], "den": [1, 1]}}, "sample_rate_hz": 0.001})"));
+    CHECK_NOTHROW(io::parse_spec_text(R"({"plant": {"tf": {"num": [1], "den": [1, 1]}}, "sample_rate_hz": 1e9})"));
+    CHECK_THROWS_WITH(io::parse_spec_text(R"({"plant": {"tf": {"num": [1], "den": [1, 1]}}, "sample_rate_hz": 1.1e9})"),
+                      Catch::StartsWith("sample_rate_hz: must be within"));
+    // a megabyte-long unknown key is quoted and cut in the message
+    const std::string long_key(1 << 20, 'x');
+    try {
+        io::parse_spec_text(R"({"plant": {"tf": {"num": [1], "den": [1, 1]}}, ")" + long_key + R"(": 1})");
+        FAIL("no exception");
+    } catch (const InvalidArgument& e) {
+        CHECK(std::string(e.what()).size() < 300);
+    }
+}
+
+TEST_CASE("CLI: hostile command lines and paths", "[cli][hostile]") {
+    ScratchDir dir("paths");
+    const std::string spec = dir / "spec.json";
+    std::filesystem::copy_file(kPaperSpec, spec);
+    const std::string original = slurp(spec);
+    SECTION("misspelt subcommand") {
+        const RunResult r = run_cli("desing '" + spec + "'", "desing");
+        CHECK(r.status == 2);
+        CHECK(r.err == "dobshape: unknown subcommand 'desing'; expected design, export or report (run with --help)\n");
+    }
+    SECTION("spec is a folder, or does not exist") {
+        RunResult r = run_cli("design '" + dir.path.string() + "'", "folder");
+        CHECK(r.status == 2);
+        CHECK(r.err == "dobshape: " + dir.path.string() + ": is a directory, not a spec file\n");
+        r = run_cli("design '" + (dir / "missing.json") + "'", "missing");
+        CHECK(r.status == 2);
+        CHECK(r.err.find("missing.json: cannot open the spec file: No such file or directory") != std::string::npos);
+    }
+    SECTION("--out equal to the spec, under any spelling: refused, spec untouched") {
+        std::filesystem::create_symlink(spec, dir / "link.json");
+        std::filesystem::create_hard_link(spec, dir / "hard.json");
+        for (const std::string& o : {spec, dir.path.string() + "/./spec.json", dir / "link.json", dir / "hard.json"}) {
+            INFO(o);
+            for (const std::string& cmd : {std::string("design"), std::string("export --format json")}) {
+                const RunResult r = run_cli(cmd + " '" + spec + "' --out '" + o + "'", "same");
+                CHECK(r.status == 2);
+                CHECK(r.err.find("is the spec file") != std::string::npos);
+            }
+            const RunResult r = run_cli("report '" + spec + "' --out '" + o + "'", "same_report");
+            CHECK(r.status == 2);
+            CHECK(r.err.find("is the spec file") != std::string::npos);
+        }
+        CHECK(slurp(spec) == original);
+        // a report folder that holds the spec under a name the report writes
+        std::filesystem::create_directory(dir / "rep");
+        std::filesystem::copy_file(spec, dir / "rep/result.json");
+        const RunResult r = run_cli("report '" + (dir / "rep/result.json") + "' --out '" + (dir / "rep") + "'", "inside");
+        CHECK(r.status == 2);
+        CHECK(r.err.find("the report would overwrite the spec file") != std::string::npos);
+        CHECK(listing(dir.path / "rep") == std::vector<std::string>{"result.json"});
+    }
+    SECTION("--out a folder, into a missing folder, or ending with '/'") {
+        RunResult r = run_cli("design '" + spec + "' --out '" + dir.path.string() + "'", "outdir");
+        CHECK(r.status == 2);
+        CHECK(r.err.find("is a directory; expected a file name") != std::string::npos);
+        r = run_cli("design '" + spec + "' --out '" + (dir / "nowhere/x.json") + "'", "nowhere");
+        CHECK(r.status == 3);
+        CHECK(r.err.find("does not exist") != std::string::npos);
+        r = run_cli("design '" + spec + "' --out '" + (dir / "x/") + "'", "slash");
+        CHECK(r.status == 2);
+        CHECK(listing(dir.path) == std::vector<std::string>{"spec.json"});
+    }
+    SECTION("stdout that cannot be written: exit 3 with an I/O message") {
+        if (std::filesystem::exists("/dev/full")) {
+            const RunResult r = run_cli("design '" + spec + "'", "full", ">/dev/full");
+            CHECK(r.status == 3);
+            CHECK(r.err.find("dobshape: cannot write the result to stdout") == 0);
+        }
+        const RunResult r = run_cli("design '" + spec + "'", "closed", ">&-");
+        CHECK(r.status == 3);
+        CHECK(r.err.find("dobshape: cannot write the result to stdout") == 0);
+    }
+    SECTION("export with an out-of-range sample rate names the field") {
+        std::ofstream(dir / "fs.json") << R"({"plant": {"tf": {"num": [1], "den": [1, 1, 0]}}, "sample_rate_hz": 1e-300})";
+        const RunResult r = run_cli("export '" + (dir / "fs.json") + "' --format json --out '" + (dir / "x.json") + "'", "fs");
+        CHECK(r.status == 2);
+        CHECK(r.err.find(dir / "fs.json" + ": sample_rate_hz: must be within") != std::string::npos);
+        CHECK(!std::filesystem::exists(dir / "x.json"));
+    }
+}
+
+TEST_CASE("CLI: concurrent runs writing the same --out leave one complete file", "[cli][hostile]") {
+    ScratchDir dir("concurrent");
+    const std::string out = dir / "result.json";
+    // four processes at once, twice over; each writes its own mkstemp file and renames it
+    std::string cmd;
+    for (int i = 0; i < 4; ++i) cmd += "'" + kCli + "' design '" + kPaperSpec + "' --out '" + out + "' 2>/dev/null & ";
+    cmd += "wait";
+    for (int round = 0; round < 2; ++round) REQUIRE(std::system(cmd.c_str()) == 0);
+    const json j = json::parse(slurp(out));  // complete, valid JSON
+    CHECK(j["gamma_min"].get<double>() == Approx(paper::paper_design().dob.margin.gamma_min).epsilon(1e-12));
+    CHECK(listing(dir.path) == std::vector<std::string>{"result.json"});  // no temporary file left
+}
+
+TEST_CASE("CLI report: nothing written when the design fails; staged and renamed otherwise", "[cli][hostile][report]") {
+    ScratchDir dir("report");
+    SECTION("a failed design creates no folder, not even the missing parents") {
+        const RunResult r = run_cli("report '" + kSrc + "/tests/bad_specs/no_stabilizing_solution.json' --out '" +
+                                        (dir / "a/b/rep") + "'",
+                                    "rep_fail");
+        CHECK(r.status == 1);
+        CHECK(listing(dir.path).empty());
+    }
+    SECTION("a folder that cannot be created: exit 3, nothing left") {
+        std::ofstream(dir / "file") << "x";
+        const RunResult r = run_cli("report '" + kPaperSpec + "' --out '" + (dir / "file/rep") + "'", "rep_io");
+        CHECK(r.status == 3);
+        CHECK(listing(dir.path) == std::vector<std::string>{"file"});
+    }
+    SECTION("a successful report, then a second one into the same folder") {
+        const std::string rep = dir / "it's a report";  // a quote in the path: gnuplot and the shell are quoted
+        for (int i = 0; i < 2; ++i) {
+            const RunResult r = run_cli("report '" + kPaperSpec + "' --out \"" + rep + "\"", "rep_ok");
+            INFO(r.err);
+            REQUIRE(r.status == 0);
+        }
+        CHECK(listing(dir.path) == std::vector<std::string>{"it's a report"});  // no staging folder left
+        const std::vector<std::string> files = listing(rep);
+        for (const char* f : {"result.json", "report.md", "loop_shapes.dat", "q.dat"})
+            CHECK(std::find(files.begin(), files.end(), f) != files.end());
+        for (const std::string& f : files) CHECK(std::find(io::report_file_names().begin(), io::report_file_names().end(), f) !=
+                                                 io::report_file_names().end());
+    }
+}
+
+TEST_CASE("CLI: a write that fails midway (file-size limit, folder in the way) leaves nothing behind", "[cli][hostile][report]") {
+    ScratchDir dir("midway");
+    // ulimit -f N (/bin/sh, POSIX: 512-byte blocks): bigger files fail with EFBIG (SIGXFSZ is
+    // ignored by the CLI). The paper's result.json is about 7.5 kB, loop_shapes.dat about 40 kB.
+    SECTION("design --out") {
+        const std::string cmd = "ulimit -f 8; '" + kCli + "' design '" + kPaperSpec + "' --out '" + (dir / "r.json") + "' 2>/dev/null";
+        const int rc = std::system(cmd.c_str());
+        INFO(cmd);
+        CHECK(WIFEXITED(rc));
+        CHECK(WEXITSTATUS(rc) == 3);
+        CHECK(listing(dir.path).empty());
+    }
+    SECTION("report: some files written, a later one fails") {
+        const std::string cmd = "ulimit -f 16; '" + kCli + "' report '" + kPaperSpec + "' --out '" + (dir / "a/rep") + "' 2>/dev/null";
+        const int rc = std::system(cmd.c_str());
+        CHECK(WIFEXITED(rc));
+        CHECK(WEXITSTATUS(rc) == 3);
+        CHECK(listing(dir.path).empty());  // neither the staging folder nor the created parent "a"
+    }
+    SECTION("report into an existing folder where a folder is in the way of report.md") {
+        std::filesystem::create_directories(dir.path / "rep/report.md/x");
+        const RunResult r = run_cli("report '" + kPaperSpec + "' --out '" + (dir / "rep") + "'", "in_the_way");
+        CHECK(r.status == 3);
+        CHECK(r.err.find("is a directory, in the way of the report file") != std::string::npos);
+        CHECK(listing(dir.path) == std::vector<std::string>{"rep"});
+        CHECK(listing(dir.path / "rep") == std::vector<std::string>{"report.md"});
+    }
 }
