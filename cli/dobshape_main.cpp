@@ -200,6 +200,10 @@ int main(int argc, char** argv) {
         } else if (*exp) {
             if (!spec.sample_rate_hz)
                 throw InvalidArgument(spec_path + ": sample_rate_hz: required by export (the discrete filters' rate)");
+            // Tustin prewarping is defined below Nyquist only (tan(w Ts / 2) is finite there)
+            if (!(prewarp_hz < *spec.sample_rate_hz / 2.0))
+                throw InvalidArgument("--prewarp-hz " + std::to_string(prewarp_hz) + ": must be below the Nyquist frequency "
+                                      "sample_rate_hz/2 = " + std::to_string(*spec.sample_rate_hz / 2.0) + " Hz of " + spec_path);
             const std::string text = for_spec(spec_path, [&] {
                 const io::DesignRun run = io::run_design(spec);
                 const firmware::Export e = firmware::export_design(run, 2.0 * std::numbers::pi * prewarp_hz);

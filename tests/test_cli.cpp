@@ -443,6 +443,11 @@ TEST_CASE("CLI: hostile command lines and paths", "[cli][hostile]") {
         CHECK(r.status == 2);
         CHECK(r.err.find(dir / "fs.json" + ": sample_rate_hz: must be within") != std::string::npos);
         CHECK(!std::filesystem::exists(dir / "x.json"));
+        const RunResult p = run_cli("export '" + spec + "' --format json --prewarp-hz 1e300 --out '" + (dir / "x.json") + "'", "pw");
+        CHECK(p.status == 2);
+        CHECK(p.err.find("--prewarp-hz 1") != std::string::npos);
+        CHECK(p.err.find("must be below the Nyquist frequency") != std::string::npos);
+        CHECK(!std::filesystem::exists(dir / "x.json"));
     }
 }
 
