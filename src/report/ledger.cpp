@@ -126,7 +126,8 @@ void write_file_atomically(const std::string& path, const std::string& text) {
         throw IoError(what + ": " + std::strerror(e));
     };
     // mkstemp creates the file 0600; give it the permissions of an ordinary new file
-    // (0666 minus the umask, as std::ofstream would).
+    // (0666 minus the umask, as std::ofstream would). Reading the umask sets it for a moment:
+    // not thread-safe, and no caller writes from several threads (none in src/, paper_repro/, cli/).
     const mode_t mask = ::umask(0);
     ::umask(mask);
     if (::fchmod(fd, 0666 & ~mask) != 0) {
