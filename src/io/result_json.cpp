@@ -67,7 +67,9 @@ DesignRun run_design(const DesignSpec& spec) {
     const LeftCoprimeFactors lcf = normalized_lcf(r.design.Gs, r.design.margin);
     r.achieved = hinf_norm(robust_stability_tf(r.design.Gs, r.design.K_inf, lcf));
     if (!r.achieved.ok) throw NumericalFailure("H-infinity norm of Eq. (4): " + r.achieved.failure);
-    r.closed_loop_abscissa = abscissa(output_sensitivity(spec.plant, r.design.K));
+    // balanced first (an exact similarity): K carries modes up to ~1e8 rad/s with gains ~1e10 on
+    // some plants, and the unbalanced closed-loop matrix then put a stable pole at +2.45
+    r.closed_loop_abscissa = abscissa(balance(output_sensitivity(spec.plant, r.design.K)));
     if (!(r.closed_loop_abscissa < 0.0))
         throw NumericalFailure("the closed loop of the plant and K is not stable (largest pole real part " +
                                std::to_string(r.closed_loop_abscissa) + ")");
