@@ -1,5 +1,6 @@
 #include "io/result_json.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -160,13 +161,29 @@ verify::Report verify_design(const DesignRun& r) {
     {
         const StateSpace fb = four_block(d.Gs, d.K_inf);
         const FrequencyResponse fr(fb);
-        double grid_max = 0.0;
-        for (double w : verify::probe_frequencies({&fb}, 400)) grid_max = std::max(grid_max, fr.sigma_max(w));
+        const std::vector<double> w = verify::probe_frequencies({&fb}, 2000);
+        std::vector<std::pair<double, std::size_t>> sv;
+        for (std::size_t k = 0; k < w.size(); ++k) sv.emplace_back(fr.sigma_max(w[k]), k);
+        std::sort(sv.rbegin(), sv.rend());
+        double grid_max = sv.empty() ? 0.0 : sv[0].first;
+        // refine around the four best points (ternary search between their neighbours): a
+        // lightly damped peak narrower than the grid spacing is found this way
+        for (std::size_t t = 0; t < std::min<std::size_t>(4, sv.size()); ++t) {
+            const std::size_t k = sv[t].second;
+            double a = k > 0 ? w[k - 1] : w[k], b = k + 1 < w.size() ? w[k + 1] : w[k];
+            for (int it = 0; it < 80 && b > a * (1.0 + 1e-15); ++it) {
+                const double m1 = a + (b - a) / 3.0, m2 = b - (b - a) / 3.0;
+                const double f1 = fr.sigma_max(m1), f2 = fr.sigma_max(m2);
+                grid_max = std::max({grid_max, f1, f2});
+                if (f1 < f2) a = m1;
+                else b = m2;
+            }
+        }
         // two evaluations of the same norm on different realizations agree to ~1e-12
         // relative on these problems; 1e-9 is the rounding allowance.
         v.add("achieved_norm_upper_vs_grid",
-              "largest sigma of the four-block [K_inf; I](I - G_s K_inf)^-1 [I G_s] on a grid refined at its poles, "
-              "divided by the certified upper bound (must not exceed it)",
+              "largest sigma of the four-block [K_inf; I](I - G_s K_inf)^-1 [I G_s] on a grid refined at its poles "
+              "and around its best points, divided by the certified upper bound (must not exceed it)",
               grid_max / r.achieved.upper, "<=", 1.0 + 1e-9);
     }
 
