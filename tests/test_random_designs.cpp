@@ -18,6 +18,8 @@
 #include <vector>
 
 #include "analysis/freqresp.hpp"
+#include "export/firmware.hpp"
+#include "lti/discretize.hpp"
 #include "io/result_json.hpp"
 #include "io/spec.hpp"
 #include "lti/interconnect.hpp"
@@ -163,7 +165,7 @@ double grid_norm(const StateSpace& sys, const std::vector<double>& w) {
 }
 
 struct Tally {
-    int accepted = 0, refused = 0, invalid = 0, zpk_omitted = 0;
+    int accepted = 0, refused = 0, invalid = 0, zpk_omitted = 0, exported = 0, export_refused = 0;
 };
 
 /// One random design; returns whether the tool accepted it. Every accepted design is checked.
@@ -207,15 +209,28 @@ void run_one(std::uint64_t seed, Tally& t) {
     const double r = u(rng);
     const double factor = r < 0.1 ? 1.0 + log_uniform(rng, 1e-9, 1e-3) : 1.0 + log_uniform(rng, 0.05, 2.0);
     spec["gamma_factor"] = factor;
+    const bool with_export = u(rng) < 0.4;
+    if (with_export) spec["sample_rate_hz"] = log_uniform(rng, 1e3, 1e5);
 
     INFO("seed " << seed << " spec " << spec.dump());
     // DOBSHAPE_DUMP_SPECS=DIR writes every spec to DIR/<seed>.json, to replay one with the CLI
     if (const char* dir = std::getenv("DOBSHAPE_DUMP_SPECS"))
         std::ofstream(std::string(dir) + "/" + std::to_string(seed) + ".json") << spec.dump(2) << "\n";
-    json out;
+    json out, ex;
+    bool exported = false;
     try {
         const io::DesignRun run = io::run_design(io::parse_spec(spec));
         out = io::to_json(run);
+        if (with_export) {
+            try {
+                ex = firmware::to_json(firmware::export_design(run));
+                exported = true;
+            } catch (const NumericalFailure& e) {
+                CHECK(std::string(e.what()).size() > 10);  // an export refusal says why
+                ++t.export_refused;
+                if (std::getenv("DOBSHAPE_LOG_REFUSALS")) std::fprintf(stderr, "export refused %llu: %s\n", static_cast<unsigned long long>(seed), e.what());
+            }
+        }
     } catch (const InvalidArgument& e) {
         CHECK(std::string(e.what()).size() > 10);  // a refusal says why
         ++t.refused;
@@ -311,6 +326,55 @@ void run_one(std::uint64_t seed, Tally& t) {
         }
     }
     CHECK(out["verification"]["all_passed"].get<bool>());
+
+    // 4. export (when it succeeded): the printed discrete Q is stable, the printed discrete K
+    //    stabilizes the ZOH-sampled plant (closed loop through interconnect.hpp here), and the
+    //    printed sections agree with the printed balanced state space (two representations of
+    //    the same filter; 1e-4 relative or 1e-6 of the peak: the export's stated accuracy)
+    if (exported) {
+        ++t.exported;
+        const double Ts = 1.0 / spec["sample_rate_hz"].get<double>();
+        auto dss = [&](const json& j) {
+            StateSpace d = ss_of(j);
+            d.Ts = Ts;
+            return d;
+        };
+        bool eok = true;
+        const StateSpace Kd = dss(ex["filters"]["K"]["ss_double"]);
+        const StateSpace Sd = output_sensitivity(c2d_zoh(G, Ts), Kd);
+        for (Index i = 0; i < Sd.nx(); ++i) eok = eok && std::abs(Sd.poles()[i]) < 1.0;
+        if (ex["filters"].contains("Q") && !ex["filters"]["Q"]["sos_double"].is_null()) {
+            const json& q = ex["filters"]["Q"];
+            const StateSpace Qd = dss(q["ss_double"]);
+            for (Index i = 0; i < Qd.nx(); ++i) eok = eok && std::abs(Qd.poles()[i]) < 1.0;
+            firmware::Sos sos;
+            sos.Ts = Ts;
+            sos.gain = q["gain_double"].get<double>();
+            for (const auto& row : q["sos_double"]) {
+                firmware::Biquad b;
+                b.b0 = row[0], b.b1 = row[1], b.b2 = row[2], b.a1 = row[4], b.a2 = row[5];
+                sos.sections.push_back(b);
+            }
+            const FrequencyResponse fq(Qd);
+            const std::vector<double> wg = firmware::nyquist_grid(Ts, 200);
+            double peak = 0.0, worst = 0.0;
+            for (double x : wg) peak = std::max(peak, std::abs(fq.at(x)(0, 0)));
+            for (double x : wg) {
+                const cd h = fq.at(x)(0, 0);
+                worst = std::max(worst, std::abs(firmware::evaluate(sos, x) - h) / (2e-4 * std::abs(h) + 2e-6 * peak));
+            }
+            INFO("export: sections vs balanced ss " << worst);
+            eok = eok && worst <= 1.0;
+        }
+        if (ex["filters"].contains("Q") && ex["filters"]["Q"]["sos_double"].is_null()) {
+            CHECK(ex["filters"]["Q"].contains("sos_omitted"));
+            const StateSpace Qd = dss(ex["filters"]["Q"]["ss_double"]);
+            for (Index i = 0; i < Qd.nx(); ++i) eok = eok && std::abs(Qd.poles()[i]) < 1.0;
+        }
+        CHECK(eok);
+        CHECK(ex["verification"]["all_passed"].get<bool>());
+        ok = ok && eok;
+    }
     if (!ok) ++t.invalid;
 }
 
@@ -318,7 +382,8 @@ void run_suite(std::uint64_t first_seed, int count) {
     Tally t;
     for (int i = 0; i < count; ++i) run_one(first_seed + static_cast<std::uint64_t>(i), t);
     WARN("random designs: " << t.accepted << " accepted, " << t.refused << " refused, " << t.invalid
-                            << " accepted but invalid; Q zpk omitted (not reproducing the ss) in " << t.zpk_omitted);
+                            << " accepted but invalid; Q zpk omitted (not reproducing the ss) in " << t.zpk_omitted
+                            << "; exported " << t.exported << ", export refused " << t.export_refused);
     CHECK(t.invalid == 0);
     // Refusing is allowed, refusing everything is not a design tool: these are ordinary
     // well-posed plants and weights, and most must be designed. (Stiff plants and factors

@@ -171,7 +171,9 @@ double against_warped(const ExportedFilter& e, double Ts, const std::vector<doub
         // is amplified near z = 1 for slow poles (1 - z ~ |p| Ts; measured up to 2e-6 relative on
         // the paper's K at 40 kHz): 1e-4 relative (or abs_frac of the peak where the response is
         // small) allows that and still catches any structural error (a wrong zero, a lost mode).
-        const double r = (hd - hc[k]).cwiseAbs().maxCoeff() / (1e-4 * hc[k].cwiseAbs().maxCoeff() + abs_frac * peak);
+        const double err = (hd - hc[k]).cwiseAbs().maxCoeff();
+        const double allow = 1e-4 * hc[k].cwiseAbs().maxCoeff() + abs_frac * peak;
+        const double r = allow > 0.0 ? err / allow : (err == 0.0 ? 0.0 : std::numeric_limits<double>::infinity());
         if (!(r <= m)) m = r, at = w[k];
     }
     return m;
@@ -192,7 +194,7 @@ Export export_design(const io::DesignRun& run, double prewarp_rad_s) {
     verify::Report& v = x.verification;
     const std::vector<double> grid = nyquist_grid(x.Ts, 300);
     const double w_nyq = std::numbers::pi / x.Ts;
-    for (const ExportedFilter& e : x.filters) {
+    for (ExportedFilter& e : x.filters) {
         const std::string n = e.name;
         double at = 0.0;
         const FrequencyResponse fb(e.balanced);
@@ -208,10 +210,20 @@ Export export_design(const io::DesignRun& run, double prewarp_rad_s) {
                 return h;
             }, at, 1e-6);  // the sections' zeros are transmission zeros, ~1e-9 relative: near a
                            // lightly damped notch 1e-3 below the peak that is ~1e-6 of the peak
-            v.add(n + "_sos_tustin_exact",
-                  "printed second-order sections against the continuous model at the warped frequency: max |error| / "
-                  "(1e-4 |H| + 1e-6 peak)",
-                  esos, "<=", 1.0);
+            if (esos <= 1.0) {
+                v.add(n + "_sos_tustin_exact",
+                      "printed second-order sections against the continuous model at the warped frequency: max |error| "
+                      "/ (1e-4 |H| + 1e-6 peak)",
+                      esos, "<=", 1.0);
+            } else {
+                // The sections come from the zeros and poles, which are ill-conditioned for
+                // clustered roots (near-repeated poles, two lightly damped pairs close together):
+                // they are not exported then; the verified state space is.
+                e.has_sos = false;
+                e.sos_omitted = "the second-order sections do not reproduce the filter (mismatch ratio " + g17(esos) +
+                                " against 1e-4 |H| + 1e-6 peak; its zeros and poles are ill-conditioned): use the "
+                                "balanced state space";
+            }
         }
         // Below 0.1 Nyquist Tustin's warping is < 0.9 % in frequency and a residualized mode
         // above Nyquist contributes a phase of less than 0.1 rad: a filter that moves by more
@@ -236,6 +248,14 @@ Export export_design(const io::DesignRun& run, double prewarp_rad_s) {
                   verify::closed_loop_abscissa_direct(c2d_zoh(run.spec.plant, x.Ts), e.balanced), "<", 1.0);
         }
     }
+    if (const verify::Check* c = v.first_failure()) {
+        const bool rate = c->name == "K_sampled_loop_stable" || c->name.find("_matches_continuous") != std::string::npos;
+        if (rate)
+            throw NumericalFailure("export at " + g17(*run.spec.sample_rate_hz) + " Hz: " + c->name + " failed (" +
+                                   c->what + "): measured " + g17(c->measured) + ", required " + c->relation + " " +
+                                   g17(c->bound) + "; the design is too fast for this sample rate: raise "
+                                   "sample_rate_hz (or lower the loop bandwidth); nothing is exported");
+    }
     verify::require(v, "export at " + g17(*run.spec.sample_rate_hz) + " Hz");
     return x;
 }
@@ -258,6 +278,10 @@ json to_json(const Export& x) {
         f["discrete_order"] = e.discrete.nx();
         f["continuous_match_rel_error"] = e.continuous_match.max_rel_error;
         f["continuous_match_at_rad_s"] = e.continuous_match.at_rad_s;
+        if (!e.sos_omitted.empty()) {
+            f["sos_double"] = nullptr;
+            f["sos_omitted"] = e.sos_omitted;
+        }
         if (e.has_sos) {
             f["zpk"] = io::zpk_to_json(e.zpk);
             f["sos_double"] = sos_json(e.sos);
@@ -298,6 +322,7 @@ std::string to_c_header(const Export& x) {
     for (const ExportedFilter& e : x.filters) {
         const std::string p = "dobshape_" + e.name;
         o << "/* ---- " << e.name << ": " << e.description << " ---- */\n";
+        if (!e.sos_omitted.empty()) o << "/* no second-order sections: " << e.sos_omitted << " */\n";
         if (e.has_sos) {
             const Sos sf = round_to_float(e.sos);
             o << "/* float quantization, sections: |dH| <= " << g17(e.quant_sos.bound_abs) << " (peak gain "

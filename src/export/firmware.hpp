@@ -42,7 +42,8 @@ struct ExportedFilter {
     StateSpace continuous;    ///< minimal continuous realization
     VectorXcd residualized_poles;  ///< modes above Nyquist removed before Tustin
     StateSpace discrete;      ///< Tustin of the reduced model (c2d_tustin)
-    bool has_sos = false;     ///< SISO only
+    bool has_sos = false;     ///< SISO only, and only when the sections reproduce the filter
+    std::string sos_omitted;  ///< why a SISO filter has no sections (export_design's check), else empty
     Zpk zpk;                  ///< discrete zeros/poles/gain
     Sos sos;
     StateSpace balanced;      ///< balanced realization of `discrete`
