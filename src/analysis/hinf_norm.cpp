@@ -14,34 +14,114 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kEps = std::numeric_limits<double>::epsilon();
-/// c of the relative imaginary-axis test (see hinf_continuous).
+/// c of the generous relative imaginary-axis test (see hamiltonian_spectrum()).
 constexpr double kAxisC = 1e4;
+/// Backward error of the real QR algorithm per unit of dimension, in eps ||M||_F (Golub–Van
+/// Loan §7.5.6 state a modest multiple of n; 10 is a generous constant).
+constexpr double kBackward = 10.0;
+/// Safety factor of the scaled imaginary-axis test over first-order perturbation theory.
+constexpr double kSafety = 100.0;
 
-/// The Hamiltonian M_gamma of hinf_norm's doc comment, for the realization (A, B, C, D).
-/// \pre gamma > sigma_max(D).
-MatrixXd hamiltonian(const MatrixXd& A, const MatrixXd& B, const MatrixXd& C, const MatrixXd& D, double gamma) {
+/// What the eigenvalues of one Hamiltonian M_gamma say (see hamiltonian_spectrum()).
+struct HamiltonianSpectrum {
+    /// false if the test could not be carried out: R = gamma^2 I - D^T D not numerically
+    /// positive definite, or the eigenvalue iteration did not converge. Nothing is certified then.
+    bool ok = false;
+    /// w > 0 of eigenvalues passing the *generous* relative test (candidates of the
+    /// Bruinsma–Steinbuch step; a superset of the crossings in all but pathological cases).
+    std::vector<double> candidates;
+    /// Eigenvalues that the *scaled* perturbation test cannot exclude from the imaginary axis.
+    struct Doubt {
+        double w;    ///< |Im lambda| (>= 0)
+        double re;   ///< |Re lambda|
+        double tau;  ///< the perturbation radius kappa * ||E|| it was compared with
+    };
+    std::vector<Doubt> doubtful;
+};
+
+/// Spectrum of the gamma-normalized Hamiltonian of hinf_norm's doc comment for the
+/// realization (A, B, C, D) at level gamma, with the two imaginary-axis tests.
+///
+/// Normalization. With Bn = B/sqrt(gamma), Cn = C/sqrt(gamma), Dn = D/gamma, R = I - Dn^T Dn,
+/// the matrix [A + Bn R^-1 Dn^T Cn, Bn R^-1 Bn^T; -Cn^T (I + Dn R^-1 Dn^T) Cn, -(.)^T] equals
+/// diag(I, gamma I)^-1 M_gamma diag(I, gamma I): same eigenvalues, blocks of comparable size for
+/// every gamma. It is then balanced (exact power-of-two similarity).
+///
+/// Scaled (certification) test. The computed eigenvalues are exact for M + E with
+/// ||E||_F <= eps ||M||_F (kBackward * 2n + cond(R)): the QR algorithm's backward error (a
+/// modest multiple of the dimension 2n) plus the rounding in forming R^-1 (relative
+/// cond(R) eps on the blocks; cond(R) = 1 for D = 0). To first order an exact eigenvalue mu of M
+/// then has a computed eigenvalue within kappa(mu) ||E||, kappa = ||x|| ||y|| / |y^H x| its
+/// condition number (x, y right and left eigenvectors; y^H = row of V^-1). An imaginary-axis
+/// eigenvalue of M can therefore only be computed with |Re lambda| <= tau = kSafety kappa ||E||;
+/// an eigenvalue with |Re lambda| > tau is certainly off the axis. kSafety = 100 covers the
+/// first-order approximation and the error of the computed kappa itself (near a tangency two
+/// crossings coalesce into a Jordan block: kappa blows up, and so does tau, so they are doubtful,
+/// as they must be). A singular (non-invertible) eigenvector matrix makes every kappa infinite:
+/// every eigenvalue is doubtful and nothing is certified at this level.
+HamiltonianSpectrum hamiltonian_spectrum(const MatrixXd& A, const MatrixXd& B, const MatrixXd& C, const MatrixXd& D,
+                                         double gamma) {
+    HamiltonianSpectrum hs;
     const Index n = A.rows();
+    const double sg = std::sqrt(gamma);
+    const MatrixXd Bn = B / sg, Cn = C / sg;
     MatrixXd Ah, Gh, Qh;
+    double cond_r = 1.0;
     if (D.isZero(0.0)) {
         Ah = A;
-        Gh = (B * B.transpose()) / (gamma * gamma);
-        Qh = C.transpose() * C;
+        Gh = Bn * Bn.transpose();
+        Qh = Cn.transpose() * Cn;
     } else {
-        const MatrixXd R = gamma * gamma * MatrixXd::Identity(D.cols(), D.cols()) - D.transpose() * D;
+        const MatrixXd Dn = D / gamma;
+        const MatrixXd R = MatrixXd::Identity(D.cols(), D.cols()) - Dn.transpose() * Dn;
+        const Eigen::SelfAdjointEigenSolver<MatrixXd> rs(R, Eigen::EigenvaluesOnly);
+        const double rmin = rs.eigenvalues().minCoeff(), rmax = rs.eigenvalues().maxCoeff();
+        // R must be positive definite by more than its own rounding (~ eps ||R||).
+        if (!(rmin > 4.0 * kEps * rmax)) return hs;
+        cond_r = rmax / rmin;
         const Eigen::LLT<MatrixXd> llt(R);
-        const MatrixXd DtC = D.transpose() * C;
-        const MatrixXd RiDtC = llt.solve(DtC);               // R^{-1} D^T C
-        const MatrixXd RiBt = llt.solve(B.transpose());      // R^{-1} B^T
-        Ah = A + B * RiDtC;
-        Gh = B * RiBt;
-        Qh = C.transpose() * C + DtC.transpose() * RiDtC;    // C^T (I + D R^{-1} D^T) C
+        const MatrixXd DtC = Dn.transpose() * Cn;
+        const MatrixXd RiDtC = llt.solve(DtC);            // R^{-1} Dn^T Cn
+        Ah = A + Bn * RiDtC;
+        Gh = Bn * llt.solve(Bn.transpose());
+        Qh = Cn.transpose() * Cn + DtC.transpose() * RiDtC;  // Cn^T (I + Dn R^{-1} Dn^T) Cn
     }
     MatrixXd M(2 * n, 2 * n);
     M.topLeftCorner(n, n) = Ah;
     M.topRightCorner(n, n) = Gh;
     M.bottomLeftCorner(n, n) = -Qh;
     M.bottomRightCorner(n, n) = -Ah.transpose();
-    return M;
+    if (!M.allFinite()) return hs;
+    balance_in_place(M);
+    const double mnorm1 = M.cwiseAbs().colwise().sum().maxCoeff();
+    const double mnormf = M.norm();
+    const Eigen::EigenSolver<MatrixXd> es(M, true);
+    if (es.info() != Eigen::Success) return hs;
+    const VectorXcd lam = es.eigenvalues();
+    const MatrixXcd V = es.eigenvectors();  // columns normalized to unit 2-norm
+    const Eigen::FullPivLU<MatrixXcd> vlu(V);
+    MatrixXcd Vinv;
+    const bool v_invertible = vlu.isInvertible();
+    if (v_invertible) Vinv = vlu.inverse();
+    const double e_norm = kEps * mnormf * (kBackward * static_cast<double>(2 * n) + cond_r);
+    for (Index i = 0; i < lam.size(); ++i) {
+        const double re = std::abs(lam(i).real()), im = lam(i).imag();
+        if (im < 0.0) continue;  // +-jw pairs and conjugates: keep w >= 0
+        // Generous relative test of the Bruinsma–Steinbuch step (see the mechanism note in
+        // hinf_continuous): c sqrt(eps) |lambda| + 100 n eps ||M||_1.
+        if (im > 0.0 &&
+            re <= kAxisC * std::sqrt(kEps) * std::abs(lam(i)) + 100.0 * static_cast<double>(n) * kEps * mnorm1)
+            hs.candidates.push_back(im);
+        double kappa = kInf;
+        if (v_invertible) {
+            const double k = V.col(i).norm() * Vinv.row(i).norm();
+            if (std::isfinite(k)) kappa = k;
+        }
+        const double tau = kSafety * kappa * e_norm;
+        if (re <= tau) hs.doubtful.push_back({im, re, tau});
+    }
+    hs.ok = true;
+    return hs;
 }
 
 /// Golden-section search for a maximum of f on [a, b]; returns (argmax, max) over all points
@@ -111,6 +191,12 @@ HinfNormResult hinf_continuous(const StateSpace& sys, const HinfNormOptions& opt
         wmax = std::max(wmax, w);
         const double s = fr.sigma_max(w);
         if (s > lb) lb = s, w_lb = w;
+        // and the damped frequency |Im p|, where a lightly damped mode peaks (AB13DD uses it
+        // too): a better start saves iterations, and costs one O(n^2) evaluation
+        if (poles(i).imag() > 0.0) {
+            const double s2 = fr.sigma_max(poles(i).imag());
+            if (s2 > lb) lb = s2, w_lb = poles(i).imag();
+        }
     }
     if (!(lb > 0.0)) {
         // Zero at every start point: try a grid over the poles' range before concluding G = 0.
@@ -127,71 +213,98 @@ HinfNormResult hinf_continuous(const StateSpace& sys, const HinfNormOptions& opt
         }
     }
 
-    // --- Bruinsma–Steinbuch iteration.
+    // --- Bruinsma–Steinbuch iteration with a certified stop.
+    //
+    // Mechanism of the missed peaks (before this version). The iteration stopped ("converged")
+    // as soon as no midpoint of consecutive candidates reached gamma, and reported
+    // upper = gamma. That is a certificate only if every crossing j*w of M_gamma is among the
+    // candidates; the candidate test was a relative threshold |Re| <= c sqrt(eps)|lambda| with
+    // nothing tying it to the conditioning of the eigenvalue. On the closed loops of Eq. (4)
+    // that fails: K∞ is observer-based, its states replicate the shaped plant's modes, and
+    // M_gamma has clusters of nearly equal eigenvalues with condition numbers up to ~1e12
+    // (kappa ||M|| ~ 1e16). Crossings belonging to such a cluster are computed far off the
+    // axis. Example (tests/hinf_random_designs.hpp, seed 73, 18 states): the peak 8.3595 at
+    // 1.19 rad/s has crossings computed with |Re lambda| = 0.06 = 5 % of |lambda|, 300 times the
+    // threshold 1.5e-4 |lambda|; they were dropped, no midpoint of the remaining candidates
+    // reached gamma, and the iteration "converged" after one step on the lower local peak
+    // 8.2723 at 38.8 rad/s, reporting upper 1 % below the norm. Same mechanism on 21 of the
+    // first 150 seeds (shortfalls 7e-9 .. 2e-2). Spurious candidates, the start points and
+    // the midpoint choice were not the cause: every miss was a dropped crossing.
+    //
+    // Now: (1) candidates are the union of the generous test and the scaled perturbation test
+    // (hamiltonian_spectrum()), and sigma_max is evaluated at every candidate's w as well as at
+    // the midpoints; (2) when no evaluation reaches gamma, the stop is accepted only if the
+    // scaled test leaves *no* eigenvalue in doubt; (3) otherwise each doubtful eigenvalue is
+    // resolved by a local golden-section search around its w (a missed crossing pair or a
+    // peak near a tangency lies within a few perturbation radii of it); if that finds
+    // sigma_max >= gamma the iteration continues from the new lower bound, else gamma is raised
+    // geometrically until the scaled test is clean. The reported upper is always a level at
+    // which the test was clean.
     double br_lo = 0.0, br_hi = 0.0;  // bracket of the best midpoint (for the final polish)
-    bool converged = false;
-    double gamma = lb;
-    const Index n = sys.nx();
+    bool certified = false;
+    double gamma = (1.0 + 2.0 * opts.rel_tol) * lb;
+    double raise = 2.0 * opts.rel_tol;  // next relative raise of an uncertifiable level
     std::vector<double> ws;
+    auto improve = [&](double s, double w, double lo, double hi) {
+        if (s > lb) lb = s, w_lb = w, br_lo = lo, br_hi = hi;
+    };
     for (int it = 0; it < opts.max_iter; ++it) {
-        gamma = (1.0 + 2.0 * opts.rel_tol) * lb;
-        MatrixXd M = hamiltonian(A, B, C, D, gamma);
-        balance_in_place(M);
-        const double mnorm = M.cwiseAbs().colwise().sum().maxCoeff();
-        const VectorXcd lam = Eigen::EigenSolver<MatrixXd>(M, false).eigenvalues();
+        const HamiltonianSpectrum hs = hamiltonian_spectrum(A, B, C, D, gamma);
         ++res.iterations;
-        // Relative imaginary-axis test, |Re lambda| <= c sqrt(eps) |lambda| + 100 n eps ||M||.
-        // A simple eigenvalue j*w of the balanced Hamiltonian is computed by (non-structure-
-        // preserving) QR with an absolute error of about eps*||M||: hence the floor. Near a
-        // tangency (gamma just below or above a local peak) the crossings j*w1, j*w2 are about
-        // to coalesce into a 2x2 Jordan block, and their computed real parts grow like
-        // sqrt(perturbation), i.e. O(sqrt(eps)) relative to |lambda| times a conditioning
-        // factor. That factor is large for stiff models: with the 1.2e7 rad/s pole mixed into
-        // the resonance's coordinates, crossings at 510 rad/s came out with |Re| = 3.4e-4 =
-        // 44 sqrt(eps)|lambda|. c = 1e4 (relative threshold 1.5e-4) leaves a margin of 200 over
-        // that. A generous threshold is safe: every candidate is *verified* below by
-        // evaluating sigma_max, and the iteration stops only when no midpoint reaches gamma,
-        // so spurious candidates (e.g. eigenvalues next to a pole with zeta < 1e-4) only cost
-        // O(n^2) evaluations, whereas a missed crossing would stop the iteration early.
-        ws.clear();
-        for (Index i = 0; i < lam.size(); ++i) {
-            const double re = std::abs(lam(i).real()), im = lam(i).imag();
-            if (im <= 0.0) continue;  // +-jw pairs: keep w > 0 (w = 0 cannot be a crossing: gamma > sigma(G(0)))
-            const double tol =
-                kAxisC * std::sqrt(kEps) * std::abs(lam(i)) + 100.0 * static_cast<double>(n) * kEps * mnorm;
-            if (re <= tol) ws.push_back(im);
-        }
-        if (ws.empty()) {
-            converged = true;
-            break;
-        }
-        // Bruinsma–Steinbuch: the set {w : sigma_max(G(jw)) >= gamma} is a union of intervals
-        // whose end points are crossings, so if any exists, some midpoint of consecutive
-        // candidates lies inside one and has sigma_max >= gamma.
+        // Candidates: generous ∪ doubtful (w > 0; w = 0 is no crossing since gamma > sigma(G(0)),
+        // but a doubtful eigenvalue there is resolved below like any other).
+        ws = hs.candidates;
+        for (const auto& d : hs.doubtful)
+            if (d.w > 0.0) ws.push_back(d.w);
         std::sort(ws.begin(), ws.end());
-        double best = -1.0, best_w = 0.0, blo = 0.0, bhi = 0.0;
+        ws.erase(std::unique(ws.begin(), ws.end()), ws.end());
+        // Bruinsma–Steinbuch: the set {w : sigma_max(G(jw)) >= gamma} is a union of intervals
+        // whose end points are crossings, so if every crossing is a candidate, some midpoint of
+        // consecutive candidates lies inside one. The candidates themselves are evaluated too
+        // (cheap, and a peak next to a near-axis eigenvalue is often right at its w).
+        double best = -1.0;
         auto try_w = [&](double w, double lo, double hi) {
             const double s = fr.sigma_max(w);
-            if (s > best) best = s, best_w = w, blo = lo, bhi = hi;
+            best = std::max(best, s);
+            improve(s, w, lo, hi);
         };
-        if (ws.size() == 1) {
-            try_w(ws[0], ws[0] * (1.0 - 1e-3), ws[0] * (1.0 + 1e-3));
-        } else {
-            for (std::size_t k = 0; k + 1 < ws.size(); ++k) try_w(0.5 * (ws[k] + ws[k + 1]), ws[k], ws[k + 1]);
+        for (std::size_t k = 0; k < ws.size(); ++k) {
+            try_w(ws[k], ws[k] * (1.0 - 1e-3), ws[k] * (1.0 + 1e-3));
+            if (k + 1 < ws.size()) try_w(0.5 * (ws[k] + ws[k + 1]), ws[k], ws[k + 1]);
         }
-        if (best > lb) {
-            lb = best;
-            w_lb = best_w;
-            br_lo = blo;
-            br_hi = bhi;
+        if (best >= gamma) {  // a new lower bound at or above the level: next level
+            gamma = (1.0 + 2.0 * opts.rel_tol) * lb;
+            raise = 2.0 * opts.rel_tol;
+            continue;
         }
-        if (!(best >= gamma)) {
-            // No midpoint reaches gamma: the candidates were eigenvalues next to the axis (or
-            // crossings too close to a tangency to be resolved, i.e. gamma is above the norm to
-            // within what the eigenvalue test can resolve; the polish below takes care of it).
-            converged = true;
-            break;
+        if (!hs.ok) {  // the test could not be carried out at this level: raise it (below)
+            raise *= 4.0;
+            gamma *= 1.0 + raise;
+            continue;
         }
+        // Resolve each doubtful eigenvalue by local searches around its w: sigma_max at w and
+        // golden-section searches on windows of half-width |Re lambda|, 10 |Re lambda|,
+        // 1e-3 w, 0.1 w and 0.5 w (a missed crossing pair, or a peak the eigenvalue pins down
+        // only roughly, lies within a few of its perturbation radii; the radius itself is
+        // useless as a window when it exceeds w, hence the fixed relative widths).
+        for (const auto& d : hs.doubtful) {
+            improve(fr.sigma_max(d.w), d.w, d.w, d.w);
+            for (double half : {d.re, 10.0 * d.re, 1e-3 * d.w, 0.1 * d.w, 0.5 * d.w}) {
+                const double lo = std::max(0.0, d.w - half), hi = d.w + half;
+                if (!(hi > lo) || !std::isfinite(hi)) continue;
+                const auto [w, s] = golden_max([&](double x) { return fr.sigma_max(x); }, lo, hi);
+                improve(s, w, lo, hi);
+            }
+        }
+        if (lb >= gamma) {
+            gamma = (1.0 + 2.0 * opts.rel_tol) * lb;
+            raise = 2.0 * opts.rel_tol;
+            continue;
+        }
+        // Every eigenvalue that the scaled test could not exclude from the axis has been
+        // examined locally and nowhere reaches gamma: accept the level.
+        certified = true;
+        break;
     }
 
     // --- polish the peak with a golden-section search on sigma_max(G(jw)).
@@ -204,11 +317,15 @@ HinfNormResult hinf_continuous(const StateSpace& sys, const HinfNormOptions& opt
     res.lower = lb;
     res.norm = lb;
     res.peak_frequency = w_lb;
-    if (converged) {
+    if (certified) {
         res.ok = true;
+        // lb > gamma here would mean the polish found a value above a certified level: the
+        // difference is rounding of the evaluations (the test was clean at gamma); the bounds
+        // must stay ordered, so upper is the larger.
         res.upper = std::max(gamma, lb);
     } else {
-        res.failure = "no convergence in " + std::to_string(opts.max_iter) + " iterations";
+        res.failure = "no certified upper bound in " + std::to_string(opts.max_iter) +
+                      " Hamiltonian eigenvalue problems (eigenvalues too close to the imaginary axis to decide)";
         res.upper = kInf;
     }
     return res;

@@ -11,8 +11,9 @@ namespace dobshape {
 
 /// Options of hinf_norm.
 struct HinfNormOptions {
-    /// Relative tolerance: on success the true norm lies in [lower, upper] with
-    /// upper = (1 + 2 rel_tol) lower. Default 1e-10: well above the ~1e-13 relative accuracy
+    /// Relative tolerance: on success the true norm lies in [lower, upper] (see
+    /// HinfNormResult::upper for what is ignored), usually with upper = (1 + 2 rel_tol) lower
+    /// (larger when a level had to be raised). Default 1e-10: well above the ~1e-13 relative accuracy
     /// to which the Hamiltonian test can resolve a peak, well below anything a plot or a
     /// synthesis margin can see. Must be in [1e-14, 0.1].
     double rel_tol = 1e-10;
@@ -37,7 +38,22 @@ struct HinfNormResult {
     /// 0 for a static gain (the response is the same at every frequency).
     double peak_frequency = std::numeric_limits<double>::quiet_NaN();
     double lower = 0.0;                                       ///< certified lower bound (= norm)
-    double upper = std::numeric_limits<double>::infinity();   ///< upper bound from the last Hamiltonian test
+    /// Upper bound: a level gamma at which the Hamiltonian test, run on the balanced Hessenberg
+    /// realization that FrequencyResponse evaluates, found no imaginary-axis eigenvalue. Precisely:
+    /// every eigenvalue of the (gamma-normalized, balanced) M_gamma that first-order perturbation
+    /// theory cannot exclude from the axis (|Re lambda| <= 100 kappa(lambda) ||E||, ||E|| the
+    /// backward error of the eigenvalue computation and of forming M_gamma), and every eigenvalue
+    /// passing the generous relative test, was examined by sigma_max evaluations at and around its
+    /// imaginary part (and the Bruinsma–Steinbuch midpoints), and none reached gamma. When no
+    /// eigenvalue is in doubt this is the Hamiltonian certificate; when some are (ill-conditioned
+    /// clusters of the closed loops of Eq. (4)), they are resolved by those local searches, and if
+    /// the test cannot be carried out at all (eigenvalue iteration failure, R singular) the level
+    /// is raised until it can. What it ignores: rounding in the evaluations of sigma_max (double
+    /// precision; on ill-conditioned realizations far above eps, see tests/test_hinf_certified.cpp)
+    /// and in the balancing/Hessenberg reduction of the realization (backward stable, but the
+    /// transfer function of an ill-conditioned realization is sensitive to it). Usually
+    /// upper = (1 + 2 rel_tol) lower; it may be larger (never smaller than lower); +inf when !ok.
+    double upper = std::numeric_limits<double>::infinity();
     int iterations = 0;                                       ///< Hamiltonian eigenvalue problems solved
 };
 
@@ -58,9 +74,12 @@ struct HinfNormResult {
 /// (Bruinsma–Steinbuch 1990); convergence is quadratic. The set where
 /// \f$ \bar\sigma \ge \gamma \f$ is a union of intervals whose end points are crossings, so if
 /// \f$ \|G\|_\infty \ge \gamma \f$ some midpoint reaches \f$ \gamma \f$. The imaginary-axis test
-/// is therefore deliberately generous (every candidate is verified by an evaluation), and the
-/// iteration stops when no candidate is left or no midpoint reaches \f$ \gamma \f$: then the
-/// norm is within tol. A final golden-section search on
+/// is therefore deliberately generous (every candidate is verified by an evaluation), and is
+/// combined with a scaled test (eigenvalue condition numbers from the eigenvectors): the
+/// iteration stops only when no evaluation at a candidate or midpoint reaches \f$ \gamma \f$
+/// *and* every eigenvalue the scaled test cannot exclude from the axis has been examined by local
+/// searches of \f$ \bar\sigma \f$ around its imaginary part (see HinfNormResult::upper). A final
+/// golden-section search on
 /// \f$ \bar\sigma(G(j\omega)) \f$ around the best frequency polishes the peak.
 ///
 /// Discrete models (\f$ T_s > 0 \f$) are mapped to continuous time with the bilinear map
