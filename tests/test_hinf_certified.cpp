@@ -211,3 +211,24 @@ TEST_CASE("hinf_norm certified: stiff block-diagonal models (poles 1e-6 .. 1e9 r
         CHECK(r.lower <= r.upper);
     }
 }
+
+TEST_CASE("hinf_norm certified: gamma just above gamma_min (ill-conditioned closed loops)", "[hinf][certified]") {
+    // At gamma_factor = 1 + 1e-10 the closed loop of Eq. (4) has ||A|| ~ 1e10 .. 1e15 and the
+    // double-precision evaluation of sigma_max is off by up to 1e-3 relative (seeds 2, 4: lower
+    // exceeds gamma by 2e-4, 1e-3 while a long-double evaluation exceeds it by 4e-9), or the
+    // reduced realization is not even stable (seeds 3, 5, 7: ok = false, upper = +inf). Whatever
+    // happens, upper must not fall below the attained long-double values: no allowance here
+    // beyond long-double rounding of the reference (1e-12).
+    int designs = 0;
+    for (std::uint32_t seed = 1; designs < 6; ++seed) {
+        const auto rd = test::random_design(seed, 1.0 + 1e-10);
+        if (!rd) continue;
+        ++designs;
+        CAPTURE(seed);
+        const HinfNormResult r = hinf_norm(rd->T);
+        const test::BruteForcePeak bf = test::brute_force_peak(rd->T, 4000);
+        CAPTURE(r.ok, r.lower, r.upper, static_cast<double>(bf.value), rd->d.gamma);
+        CHECK(r.upper >= static_cast<double>(bf.value) * (1.0 - 1e-12));
+        if (r.ok) CHECK(r.lower <= r.upper);
+    }
+}
