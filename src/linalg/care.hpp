@@ -58,10 +58,21 @@ struct CareResult {
 /// Cost: O((2n)³) for the real Schur form of H (≈ 200 n³ flops, the dominant part), O(n³)
 /// for reordering, and one n×n Schur form plus O(n³) per Newton step. n = 200: ≈ 0.3 s.
 ///
+/// Ill-conditioned U11 (rcond ≤ 16·n·eps, so X = U21 U11⁻¹ has no reliable digit): this
+/// usually means only that X is huge or spans many decades (high gain, slow weakly
+/// controllable modes), not that no solution exists. For G, Q ≥ 0 the state is rescaled by
+/// powers of two so that the estimated X gets a diagonal ≤ 1 (then rcond(U11) ≥ 1/√(1 + n²))
+/// and the Schur method is repeated (at most twice); failing that, Newton–Kleinman with exact
+/// line search (Benner & Byers 1998) is run from the Schur candidate if it is stabilizing, or
+/// from X = 0 when A is stable. Such a solution is accepted only with relative residual
+/// ≤ 1e3·n·eps and A − G X stable.
+///
 /// Failure (ok = false) reasons: Hamiltonian eigenvalues on the imaginary axis
-/// (|Re λ| ≤ 100·√eps·(1 + |λ|)); wrong number of stable eigenvalues; U11 singular
-/// (rcond ≤ 16·n·eps: (A, G) not stabilizable or (Q, A) not detectable); closed loop not
-/// stable; Schur iteration not converged.
+/// (|Re λ| ≤ 100·√eps·(1 + |λ|)); wrong number of stable eigenvalues; "(A, G) is not
+/// stabilizable" only when the PBH test on the eigenvalues of A with Re λ ≥ 0 finds one not
+/// reached by G; otherwise "too ill-conditioned to compute to verified accuracy" (with
+/// rcond(U11), and "A is stable" when it is); closed loop not stable (for a stable A, said
+/// to be a loss of accuracy); Schur iteration not converged.
 ///
 /// \param A n×n state matrix.
 /// \param G n×n symmetric (typically ≥ 0) quadratic term.
