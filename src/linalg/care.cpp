@@ -352,7 +352,7 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
             const MatrixXcd U11 = s.U.topLeftCorner(n, n), U21 = s.U.bottomLeftCorner(n, n);
             const MatrixXd X0 = U11.transpose().partialPivLu().solve(U21.transpose()).transpose().real();
             const VectorXd D_before = D;
-        bool changed = false;
+            bool changed = false;
             for (Index i = 0; i < n; ++i) {
                 const double xi = std::abs(X0(i, i));
                 if (!std::isfinite(xi) || !(xi > 4.0)) continue;
@@ -360,12 +360,12 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
                 changed = true;
             }
             if (!changed) break;
-        rescaled = true;
-        D_prev = D_before;
-        s_prev = s;
-        g_prev = g;
-        stable_prev = res.stable_count;
-        minrel_prev = res.min_abs_real_eig;
+            rescaled = true;
+            D_prev = D_before;
+            s_prev = s;
+            g_prev = g;
+            stable_prev = res.stable_count;
+            minrel_prev = res.min_abs_real_eig;
         }
     }  // rescaling passes
 
