@@ -27,6 +27,8 @@
 #include "synthesis/loop_shaping.hpp"
 #include "verify/checks.hpp"
 
+#include "hinf_random_designs.hpp"
+
 using namespace dobshape;
 using json = nlohmann::json;
 using cd = std::complex<double>;
@@ -86,12 +88,18 @@ Zpk random_weight(std::mt19937_64& rng) {
                k);
 }
 
-/// The system as spec JSON in one of the three forms; also returns the exact realization the
-/// test uses as "the spec's plant" (from the zpk, independently of the parser's route).
-json system_json(const Zpk& zpk, int form, std::mt19937_64& rng) {
-    if (form == 0) return {{"zpk", {{"z", roots_json(zpk.z)}, {"p", roots_json(zpk.p)}, {"k", zpk.k}}}};
+/// The system as spec JSON in one of the three forms; `exact` receives the realization the
+/// test uses as "the spec's plant": the same numbers as printed, realized here.
+json system_json(const Zpk& zpk, int form, std::mt19937_64& rng, StateSpace& exact) {
+    if (form == 0) {
+        exact = to_ss(zpk);
+        return {{"zpk", {{"z", roots_json(zpk.z)}, {"p", roots_json(zpk.p)}, {"k", zpk.k}}}};
+    }
     if (form == 1) {
+        // the plant is what the printed coefficients say (rounded from the zpk): realized here
+        // from the same doubles; to_ss(zpk) would be a slightly different plant
         const TransferFunction tf = to_tf(zpk);
+        exact = to_ss(tf);
         return {{"tf", {{"num", tf.num}, {"den", tf.den}}}};
     }
     // ss: the sectioned realization under a random well-conditioned similarity
@@ -102,6 +110,7 @@ json system_json(const Zpk& zpk, int form, std::mt19937_64& rng) {
     for (Index i = 0; i < n; ++i)
         for (Index k = 0; k < n; ++k) T(i, k) += 0.3 * g(rng);
     const StateSpace Gt = similarity(G, T);
+    exact = Gt;  // the matrices printed in the spec, exactly
     return {{"ss", io::ss_to_json(Gt)}};
 }
 
@@ -143,13 +152,16 @@ std::vector<double> dense_grid(const std::vector<const StateSpace*>& ms, int n) 
     return w;
 }
 
-/// Max of sigma_max over the grid, then a golden refinement around the best few points.
+/// Max of sigma_max over the grid, then a ternary refinement around the best few points;
+/// the refined points are re-evaluated in long double by a dense LU (hinf_random_designs.hpp),
+/// so the value is attained (a lower bound of the norm up to long-double rounding) whatever
+/// the accuracy of the double evaluation.
 double grid_norm(const StateSpace& sys, const std::vector<double>& w) {
     const FrequencyResponse fr(sys);
     std::vector<std::pair<double, std::size_t>> v;
     for (std::size_t k = 0; k < w.size(); ++k) v.emplace_back(fr.sigma_max(w[k]), k);
     std::sort(v.rbegin(), v.rend());
-    double best = v.empty() ? 0.0 : v[0].first;
+    double best = v.empty() ? 0.0 : v[0].first, best_ld = 0.0;
     for (std::size_t t = 0; t < std::min<std::size_t>(4, v.size()); ++t) {
         const std::size_t k = v[t].second;
         double a = k > 0 ? w[k - 1] : w[k], b = k + 1 < w.size() ? w[k + 1] : w[k];
@@ -160,8 +172,11 @@ double grid_norm(const StateSpace& sys, const std::vector<double>& w) {
             if (f1 < f2) a = m1;
             else b = m2;
         }
+        best_ld = std::max({best_ld, static_cast<double>(dobshape::test::sigma_max_ld(sys, 0.5 * (a + b))),
+                            static_cast<double>(dobshape::test::sigma_max_ld(sys, w[k]))});
     }
-    return best;
+    (void)best;
+    return best_ld;
 }
 
 struct Tally {
@@ -180,8 +195,7 @@ void run_one(std::uint64_t seed, Tally& t) {
     if (!mimo) {
         const Zpk p = random_plant(rng, n, stiff);
         const int form = std::uniform_int_distribution<int>(0, 2)(rng);
-        spec["plant"] = system_json(p, form, rng);
-        G = to_ss(p);
+        spec["plant"] = system_json(p, form, rng, G);
     } else {
         json rows = json::array();
         StateSpace Gm;
@@ -248,7 +262,9 @@ void run_one(std::uint64_t seed, Tally& t) {
     const double gamma = out["gamma"].get<double>();
 
     // 1. closed loop, built here through interconnect.hpp (the tool assembles it directly)
-    const StateSpace S = output_sensitivity(G, K);
+    // (balanced: an exact similarity; the eigenvalues of the unbalanced stiff loop are not
+    // accurate enough to decide stability)
+    const StateSpace S = balance(output_sensitivity(G, K));
     for (Index i = 0; i < S.nx(); ++i) ok = ok && S.poles()[i].real() < 0.0;
     CHECK(ok);
 

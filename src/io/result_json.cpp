@@ -119,9 +119,18 @@ verify::Report verify_design(const DesignRun& r) {
     constexpr double kEps = std::numeric_limits<double>::epsilon();
 
     // 1. Internal stability, from the raw matrices (not through interconnect.hpp).
+    const double a_direct = verify::closed_loop_abscissa_direct(spec.plant, d.K);
     v.add("closed_loop_stable", "largest real part of the closed-loop poles of the plant with K, u = K y, assembled "
                                 "directly from (A, B, C, D) of both [rad/s]",
-          verify::closed_loop_abscissa_direct(spec.plant, d.K), "<", 0.0);
+          a_direct, "<", 0.0);
+    // The same abscissa by the interconnection route (run_design's closed_loop_abscissa): on
+    // extreme plants (gamma_min ~ 1e8) the closed-loop poles are so ill-conditioned that the two
+    // routes disagree (-4.5 against -2.2 rad/s seen), and then neither decides stability. 10 %
+    // of the abscissa is far above the rounding of a well-conditioned pole (~1e-10 relative).
+    v.add("closed_loop_abscissa_routes_agree",
+          "relative difference of the closed-loop abscissa by the direct assembly and by the interconnection route "
+          "(both balanced); a large difference means the poles are too ill-conditioned to decide stability",
+          std::abs(a_direct - r.closed_loop_abscissa) / std::max(std::abs(a_direct), 1e-300), "<=", 0.1);
     v.add("shaped_loop_stable", "largest real part of the closed-loop poles of G_s = W2 G W1 with K_inf [rad/s]",
           verify::closed_loop_abscissa_direct(d.Gs, d.K_inf), "<", 0.0);
 
@@ -165,25 +174,37 @@ verify::Report verify_design(const DesignRun& r) {
         std::vector<std::pair<double, std::size_t>> sv;
         for (std::size_t k = 0; k < w.size(); ++k) sv.emplace_back(fr.sigma_max(w[k]), k);
         std::sort(sv.rbegin(), sv.rend());
-        double grid_max = sv.empty() ? 0.0 : sv[0].first;
         // refine around the four best points (ternary search between their neighbours): a
-        // lightly damped peak narrower than the grid spacing is found this way
+        // lightly damped peak narrower than the grid spacing is found this way; then the
+        // candidates (and the reported peak) are re-evaluated in long double on the original
+        // realization (verify::sigma_max_long_double), so an inaccurate double evaluation can
+        // neither hide a peak nor fake one
+        std::vector<double> cand{r.achieved.peak_frequency};
         for (std::size_t t = 0; t < std::min<std::size_t>(4, sv.size()); ++t) {
             const std::size_t k = sv[t].second;
             double a = k > 0 ? w[k - 1] : w[k], b = k + 1 < w.size() ? w[k + 1] : w[k];
             for (int it = 0; it < 80 && b > a * (1.0 + 1e-15); ++it) {
                 const double m1 = a + (b - a) / 3.0, m2 = b - (b - a) / 3.0;
                 const double f1 = fr.sigma_max(m1), f2 = fr.sigma_max(m2);
-                grid_max = std::max({grid_max, f1, f2});
                 if (f1 < f2) a = m1;
                 else b = m2;
             }
+            cand.push_back(0.5 * (a + b));
+            cand.push_back(w[k]);
+        }
+        double grid_max = 0.0;
+        const StateSpace eq4 = robust_stability_tf(d.Gs, d.K_inf, normalized_lcf(d.Gs, d.margin));
+        for (double x : cand) {
+            if (!(x >= 0.0)) continue;
+            grid_max = std::max(grid_max, static_cast<double>(verify::sigma_max_long_double(fb, x)));
+            grid_max = std::max(grid_max, static_cast<double>(verify::sigma_max_long_double(eq4, x)));
         }
         // two evaluations of the same norm on different realizations agree to ~1e-12
         // relative on these problems; 1e-9 is the rounding allowance.
         v.add("achieved_norm_upper_vs_grid",
-              "largest sigma of the four-block [K_inf; I](I - G_s K_inf)^-1 [I G_s] on a grid refined at its poles "
-              "and around its best points, divided by the certified upper bound (must not exceed it)",
+              "largest sigma (long double, dense LU) of Eq. (4) and of the four-block [K_inf; I](I - G_s K_inf)^-1 "
+              "[I G_s] at the reported peak and at the best points of a grid refined at the poles, divided by the "
+              "certified upper bound (must not exceed it)",
               grid_max / r.achieved.upper, "<=", 1.0 + 1e-9);
     }
 

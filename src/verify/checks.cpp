@@ -240,6 +240,22 @@ std::vector<double> evaluation_rounding_bound(const StateSpace& sys, const std::
     return out;
 }
 
+long double sigma_max_long_double(const StateSpace& sys, double w) {
+    using cl = std::complex<long double>;
+    using MXl = Eigen::Matrix<cl, Eigen::Dynamic, Eigen::Dynamic>;
+    const Index n = sys.nx();
+    MXl G = sys.D.cast<long double>().cast<cl>();
+    if (n > 0 && std::isfinite(w)) {
+        MXl M = -sys.A.cast<long double>().cast<cl>();
+        for (Index i = 0; i < n; ++i) M(i, i) += cl(0.0L, static_cast<long double>(w));
+        const MXl X = M.partialPivLu().solve(MXl(sys.B.cast<long double>().cast<cl>()));
+        G += sys.C.cast<long double>().cast<cl>() * X;
+    }
+    if (G.size() == 0) return 0.0L;
+    if (G.cols() == 1 || G.rows() == 1) return std::sqrt(G.cwiseAbs2().sum());
+    return Eigen::JacobiSVD<MXl>(G).singularValues()(0);
+}
+
 CheckedReduction reduce_checked(const StateSpace& sys) {
     CheckedReduction out;
     out.full_order = sys.nx();

@@ -104,6 +104,11 @@ CheckedReduction reduce_checked(const StateSpace& sys);
 /// +inf where jωI − A is singular. SISO and MIMO (norms over all channels).
 std::vector<double> evaluation_rounding_bound(const StateSpace& sys, const std::vector<double>& w);
 
+/// sigma_max of G(jω) (continuous; ω = +inf gives sigma_max(D)) by a dense LU in
+/// complex<long double> on the realization as given: no balancing, no Hessenberg form, so it is
+/// independent of FrequencyResponse and ~2000 times more precise. Cost O(n³) per point.
+long double sigma_max_long_double(const StateSpace& sys, double w);
+
 /// Largest relative deviation of a state-space realization of a SISO transfer function from
 /// the polynomial ratio num/den evaluated directly (Horner), at probe_frequencies() of the
 /// realization plus the magnitudes of the roots. At each point the allowance is
