@@ -11,7 +11,7 @@
 ///   care {x, z}: {rel_residual, rcond_u11, symmetry_error, min_abs_real_eig, newton_iterations,
 ///   closed_loop_abscissa}, and for SISO: Q {tf {num, den}, zpk {z, p, k}, ss {A,B,C,D}},
 ///   q_dc_gain_db, q_order (minimal), q_realization_order (of q_filter()), q_relative_degree,
-///   q_reduction, and verification {<check>: {passed, measured, relation, bound, what}}: every
+///   q_reduction, and verification {CHECK_NAME: {passed, measured, relation, bound, what}}: every
 ///   check passed, or the design is refused (NumericalFailure, exit 1).
 #include <optional>
 

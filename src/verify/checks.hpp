@@ -47,7 +47,7 @@ struct Report {
     bool all_passed() const;
     /// The first failed check, or nullptr.
     const Check* first_failure() const;
-    /// {"<name>": {"passed", "measured", "relation", "bound", "what"}, ..., "all_passed": bool}.
+    /// {"NAME": {"passed", "measured", "relation", "bound", "what"}, ..., "all_passed": bool}, one entry per check.
     nlohmann::json to_json() const;
 };
 
