@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -203,8 +204,50 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
     GraphSubspace g = graph_subspace(s.U, n);
     res.rcond_u11 = g.rcond_u11;
     if (!g.ok) {
-        res.failure = "U11 singular: (A, B) not stabilizable or (Q, A) has unobservable modes on the unit circle (rcond(U11) = " +
-                      std::to_string(res.rcond_u11) + ")";
+        // Checked, not assumed: (A, B) is stabilizable iff every eigenvalue of Ã = A − B R⁻¹ Sᵀ
+        // with |λ| ≥ 1 is reached by G = B R⁻¹ Bᵀ (PBH on [Ã − λI, G]; R > 0 so G has the
+        // range of B, and the feedback − R⁻¹ Sᵀ does not change stabilizability); only those
+        // eigenvalues can violate it, so the test is run on them alone.
+        char rc[32];
+        std::snprintf(rc, sizeof rc, "%.3g", res.rcond_u11);
+        Eigen::EigenSolver<MatrixXd> es(At, false);
+        MatrixXcd P(n, 2 * n);
+        MatrixXd AG(n, 2 * n);
+        AG << At, G;
+        const double scale = AG.norm() > 0.0 ? AG.norm() : 1.0;
+        Index outside = 0;
+        double worst = std::numeric_limits<double>::infinity();
+        for (Index i = 0; i < n && es.info() == Eigen::Success; ++i) {
+            const cd l = es.eigenvalues()(i);
+            // |λ| ≥ 1 − 100√eps: the circle tolerance of care()'s PBH test (a computed
+            // eigenvalue of an ill-conditioned mode is off by O(√eps) relative), so a marginal
+            // mode is tested too.
+            if (std::abs(l) < 1.0 - 100.0 * std::sqrt(kEps)) continue;
+            ++outside;
+            P << At.cast<cd>() - l * MatrixXcd::Identity(n, n), G.cast<cd>();
+            const double smin = Eigen::JacobiSVD<MatrixXcd>(P).singularValues()(n - 1) / scale;
+            // 100√eps: what σ_min shows for an exactly unreached mode whose computed
+            // eigenvalue is off by O(√eps) (as care()).
+            if (smin <= 100.0 * std::sqrt(kEps)) {
+                char lb[64];
+                std::snprintf(lb, sizeof lb, "%.3g%+.3gi", l.real(), l.imag());
+                char sb[32];
+                std::snprintf(sb, sizeof sb, "%.3g", smin);
+                res.failure = std::string("U11 singular (rcond(U11) = ") + rc +
+                              "): (A, B) is not stabilizable: the eigenvalue " + lb +
+                              " of A - B R^-1 S^T (|lambda| >= 1) is not reached by B (PBH: sigma_min([A - lambda I, "
+                              "B R^-1 B^T]) = " + sb + " relative)";
+                return res;
+            }
+            worst = std::min(worst, smin);
+        }
+        char wb[32];
+        std::snprintf(wb, sizeof wb, "%.3g", worst);
+        res.failure = std::string("the stabilizing Riccati solution is too ill-conditioned to compute to verified "
+                                  "accuracy: rcond(U11) = ") + rc + "; the PBH test finds all " +
+                      std::to_string(outside) + " eigenvalue(s) of A - B R^-1 S^T with |lambda| >= 1 reached by B" +
+                      (outside > 0 ? std::string(" (smallest relative sigma_min ") + wb + ")" : std::string()) +
+                      ", so (A, B) is stabilizable and this is not a stabilizability failure";
         return res;
     }
     res.symmetry_error = g.symmetry_error;
