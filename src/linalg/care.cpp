@@ -86,6 +86,7 @@ struct NewtonRun {
     MatrixXd X;
     double rel = std::numeric_limits<double>::infinity();
     int steps = 0;
+    std::string stop = "step limit reached";  ///< why the iteration stopped
 };
 NewtonRun newton_line_search(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q, MatrixXd X, int max_steps) {
     NewtonRun best;
@@ -94,11 +95,15 @@ NewtonRun newton_line_search(const MatrixXd& A, const MatrixXd& G, const MatrixX
     best.rel = r.rel;
     for (int k = 0; k < max_steps && r.rel > 0.0; ++k) {
         const MatrixXd Ak = A - G * X;
-        if (!(abscissa(Ak) < 0.0)) break;
+        if (!(abscissa(Ak) < 0.0)) {
+            best.stop = "iterate not stabilizing";
+            break;
+        }
         MatrixXd N;
         try {
             N = LyapunovSolver(Ak.transpose()).solve(r.R);
-        } catch (const NumericalFailure&) {
+        } catch (const NumericalFailure& e) {
+            best.stop = e.what();
             break;
         }
         N = 0.5 * (N + N.transpose()).eval();
@@ -129,7 +134,10 @@ NewtonRun newton_line_search(const MatrixXd& A, const MatrixXd& G, const MatrixX
         MatrixXd Xn = X + t * N;
         Xn = 0.5 * (Xn + Xn.transpose()).eval();
         Residual rn = residual(A, G, Q, Xn);
-        if (!(rn.rel < r.rel)) break;
+        if (!(rn.rel < r.rel)) {
+            best.stop = "residual stopped decreasing";
+            break;
+        }
         X = std::move(Xn);
         r = std::move(rn);
         ++best.steps;
@@ -155,6 +163,16 @@ std::string fmt(cd v) {
 /// observability-Gramian-like Lyapunov solution) and X, then a few quadratic steps; 100 covers
 /// a ratio of 2^90 and costs ~100 n³-sized solves only on this rare path.
 constexpr int kRecoverySteps = 100;
+
+/// Residual acceptance of an unrescaled Schur solve (after its Newton refinement) and of the
+/// Newton–Kleinman fallback of care(): relative residual ≤ √eps ≈ 1.5e-8. A backward-stable
+/// solve leaves a relative residual of about eps·κ(H) (the Hamiltonian's eigenvector
+/// conditioning); on stiff, high-gain shaped plants that floor is 1e-12..1e-8 and Newton
+/// cannot lower it (its Lyapunov solves carry the same conditioning; observed on the seeded
+/// suite of test_care_scaling.cpp). Above √eps the equation is satisfied to fewer than half
+/// the digits: that is no longer rounding of a good solution but a Schur basis spoiled by
+/// ill-conditioning (a relative residual of 1.1e-4 was once accepted), so it is refused.
+const double kAcceptTol = std::sqrt(kEps);
 
 /// Extra Schur forms allowed for rescaling an ill-conditioned U11 (care()): one normally
 /// suffices (the diagonal of X is then ≤ 1 up to the estimate's error); a second one corrects
@@ -217,7 +235,12 @@ double care_residual(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q, co
     return residual(A, G, Q, X).rel;
 }
 
-CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in, const CareOptions& opts) {
+namespace {
+
+/// The Schur-method solve of care() (balancing, rescaling passes, Newton refinement, checks);
+/// D_out receives the initial structure-preserving balancing (for the fallback of care()).
+CareResult care_schur(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in, const CareOptions& opts,
+                      VectorXd& D_out) {
     if (A_in.rows() != A_in.cols())
         throw InvalidArgument("care: A must be square, got " + std::to_string(A_in.rows()) + "x" +
                               std::to_string(A_in.cols()));
@@ -255,12 +278,16 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
             D(i) = std::ldexp(1.0, static_cast<int>(std::lround(0.5 * e)));
         }
     }
+    D_out = D;
     // Rescaling passes (see the end of the loop): at most kRescalePasses extra Schur forms.
     VectorXd Di;
     MatrixXd Ab, Gb, Qb;
     OrderedSchur s;
     GraphSubspace g;
     const bool semidefinite = is_psd(G) && is_psd(Q);
+    // A stable and G, Q ≥ 0: the stabilizing solution exists, so a failed eigenvalue split is a
+    // rounding artefact and must not be reported as non-existence (care() then falls back).
+    const bool exists = semidefinite && abscissa(A) < 0.0;
     bool rescaled = false;  // X came from a rescaled Hamiltonian: must pass the residual test
     VectorXd D_prev;
     OrderedSchur s_prev;
@@ -317,7 +344,9 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
         }
         res.min_abs_real_eig = min_rel;
         if (!(min_rel > axis_tol)) {
-            res.failure = "Hamiltonian has eigenvalues on the imaginary axis (no stabilizing solution)";
+            res.failure = exists ? "Hamiltonian eigenvalue within the imaginary-axis tolerance (min |Re| / (1 + |lambda|) = " +
+                                       fmt(min_rel) + "), a rounding artefact since A is stable"
+                                 : "Hamiltonian has eigenvalues on the imaginary axis (no stabilizing solution)";
             if (pass > 0) {  // a rescaled H lost the dichotomy: keep the previous pass
                 restore_previous();
                 rescaled = pass > 1;
@@ -326,8 +355,9 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
             return res;
         }
         if (s.selected != n) {
-            res.failure = "Hamiltonian has " + std::to_string(s.selected) + " stable eigenvalues, expected " +
-                          std::to_string(n) + " (no stabilizing solution)";
+            res.failure = "Hamiltonian has " + std::to_string(s.selected) + " computed stable eigenvalues, expected " +
+                          std::to_string(n) +
+                          (exists ? " (a rounding artefact since A is stable)" : " (no stabilizing solution)");
             if (pass > 0) {  // a rescaled H lost the dichotomy: keep the previous pass
                 restore_previous();
                 rescaled = pass > 1;
@@ -474,8 +504,34 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
                            : "");
         return res;
     }
-    // A solution from a rescaled Hamiltonian (or from the Newton recovery, which checked it
-    // already) is accepted only at the residual level of a well-conditioned Schur solve.
+    // Residual acceptance on every path. verified_tol = 1e3·n·eps is the level the Schur method
+    // reaches unrefined on well-conditioned problems (test_linalg.cpp) and the refined one
+    // reaches on all of them; a larger residual (1.1e-4 was once accepted with a well
+    // conditioned U11) means the Schur vectors lost digits to an ill-conditioned Hamiltonian.
+    // Refine by Newton–Kleinman with exact line search from this X (stabilizing, just checked;
+    // it converges to the stabilizing solution from any stabilizing start when G ≥ 0, and every
+    // step is checked otherwise), and accept only at verified_tol with A − G X still stable.
+    const double accept_tol = rescaled ? verified_tol : kAcceptTol;
+    if (!(res.rel_residual <= accept_tol)) {
+        NewtonRun nr = newton_line_search(Ab, Gb, Qb, Xb, kRecoverySteps);
+        const MatrixXd Xn = unscale(nr.X);
+        const Residual rn = residual(A, G, Q, Xn);
+        const double abs_n = abscissa(Ab - Gb * nr.X);
+        if (rn.rel <= accept_tol && abs_n < 0.0) {
+            res.X = Xn;
+            res.rel_residual = rn.rel;
+            res.closed_loop_abscissa = abs_n;
+            res.newton_iterations += nr.steps;
+            res.ok = true;
+            return res;
+        }
+        res.failure = "the stabilizing Riccati solution is too ill-conditioned to compute to verified accuracy: "
+                      "relative residual " + fmt(res.rel_residual) + " of the Schur method, " + fmt(rn.rel) +
+                      " after " + std::to_string(nr.steps) + " Newton-Kleinman line-search steps, > " +
+                      fmt(accept_tol) + " (rcond(U11) = " + fmt(res.rcond_u11) + ")" +
+                      (semidefinite && abscissa(Ab) < 0.0 ? "; A is stable, so this is not a stabilizability failure" : "");
+        return res;
+    }
     if (rescaled && !(res.rel_residual <= verified_tol)) {
         res.failure = "the stabilizing Riccati solution is too ill-conditioned to compute to verified accuracy: "
                       "relative residual " + fmt(res.rel_residual) + " > " + fmt(verified_tol) +
@@ -484,6 +540,74 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
         return res;
     }
     res.ok = true;
+    return res;
+}
+
+}  // namespace
+
+CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in, const CareOptions& opts) {
+    VectorXd D;
+    CareResult res = care_schur(A_in, G_in, Q_in, opts, D);
+    if (res.ok || A_in.rows() == 0) return res;
+    // --- stable A, G, Q ≥ 0: the stabilizing solution exists --------------------------------
+    // (A stable makes (A, G) stabilizable and (Q, A) detectable.) Any refusal of the Schur
+    // method is then a loss of accuracy, not a property of the problem: its eigenvalue split
+    // decides Re λ ≷ 0 on a Hamiltonian whose eigenvalues of small modulus (slow modes of a
+    // stiff plant, |λ| below eps·‖H‖) carry absolute errors larger than themselves, so
+    // "on the imaginary axis" or "N stable eigenvalues" can be rounding artefacts. Newton–
+    // Kleinman from X = 0 (stabilizing since A is) with exact line search needs no eigenvalue
+    // split: Kleinman's theorem gives monotone convergence to the stabilizing solution.
+    // Accepted only at the verified residual level with A − G X stable; otherwise refused
+    // with the true reason.
+    const Index n = A_in.rows();
+    const MatrixXd G = 0.5 * (G_in + G_in.transpose());
+    const MatrixXd Q = 0.5 * (Q_in + Q_in.transpose());
+    if (!is_psd(G) || !is_psd(Q) || D.size() != n) return res;
+    const VectorXd Di = D.cwiseInverse();
+    const MatrixXd Ab = Di.asDiagonal() * A_in * D.asDiagonal();
+    const MatrixXd Gb = Di.asDiagonal() * G * Di.asDiagonal();
+    const MatrixXd Qb = D.asDiagonal() * Q * D.asDiagonal();
+    Eigen::EigenSolver<MatrixXd> esA(Ab, false);
+    if (esA.info() != Eigen::Success) return res;
+    if (!(esA.eigenvalues().real().maxCoeff() < 0.0)) {
+        // A was found stable in the given coordinates (care_schur) but not after balancing: a
+        // mode at rounding level from the axis, whose sign double precision cannot settle.
+        if (res.failure.find("rounding artefact") != std::string::npos)
+            res.failure = "the stabilizing Riccati solution is too ill-conditioned to compute to verified accuracy: the "
+                          "slowest mode of A is stable in the given coordinates but has Re lambda = " +
+                          fmt(esA.eigenvalues().real().maxCoeff()) + " after balancing, so its sign is at rounding level (" +
+                          res.failure + ")";
+        return res;
+    }
+    // Stiffness of A relative to its norm: a mode with |λ| ≲ eps·‖A‖ carries an absolute error
+    // (eps·‖A‖) as large as itself in H, in the Lyapunov solves and in the stability checks.
+    const double slow = esA.eigenvalues().cwiseAbs().minCoeff() / Ab.norm();
+    const double verified_tol = kAcceptTol;  // as an unrescaled Schur solve (see kAcceptTol)
+    const NewtonRun nr = newton_line_search(Ab, Gb, Qb, MatrixXd::Zero(n, n), kRecoverySteps);
+    MatrixXd X = Di.asDiagonal() * nr.X * Di.asDiagonal();
+    X = 0.5 * (X + X.transpose()).eval();
+    const double rel = care_residual(A_in, G, Q, X);
+    const double ab = abscissa(Ab - Gb * nr.X);
+    if (rel <= verified_tol && ab < 0.0) {
+        CareResult ok = res;
+        ok.ok = true;
+        ok.failure.clear();
+        ok.X = X;
+        ok.rel_residual = rel;
+        ok.closed_loop_abscissa = ab;
+        ok.newton_iterations = nr.steps;
+        return ok;
+    }
+    const std::string schur = res.failure;
+    res.failure = "the stabilizing Riccati solution is too ill-conditioned to compute to verified accuracy: A is "
+                  "stable and G, Q >= 0, so it exists; the Schur method failed (" + schur +
+                  ") and Newton-Kleinman from X = 0 reached relative residual " + fmt(rel) + " after " +
+                  std::to_string(nr.steps) + " steps" + (ab < 0.0 ? "" : " with A - G X not stable") + " (> " +
+                  fmt(verified_tol) + "; stopped: " + nr.stop + "); slowest mode of A: min |lambda| / ||A|| = " +
+                  fmt(slow) + (slow < 1e3 * static_cast<double>(n) * kEps
+                                   ? ", below 1e3 n eps: its sign and the Hamiltonian's stable/antistable split are not "
+                                     "resolvable in double precision"
+                                   : "");
     return res;
 }
 
