@@ -173,3 +173,64 @@ TEST_CASE("care: an unstabilizable problem names the unreached eigenvalue (PBH)"
     CHECK_FALSE(r.ok);
     CHECK_THAT(r.failure, Catch::Contains("not stabilizable") && Catch::Contains("eigenvalue 1 "));
 }
+
+TEST_CASE("care: 400 seeded stable plants: no false claim of non-existence, solved ones verified", "[care]") {
+    // Every plant is stable, so for both equations of Eq. (6) the stabilizing solution exists.
+    // Before this change 6 of these 400 were refused with "N stable eigenvalues, expected M (no
+    // stabilizing solution)" or "on the imaginary axis", and some accepted with a relative
+    // residual up to 0.28. Now a refusal must give the true reason (too ill-conditioned to
+    // verify), and an accepted solution has residual <= sqrt(eps) (care()'s acceptance bound,
+    // kAcceptTol) and a stable closed loop.
+    int solved = 0, refused = 0;
+    for (unsigned seed = 1; seed <= 400; ++seed) {
+        INFO("seed " << seed);
+        const Plant p = random_plant(seed);
+        REQUIRE(p.G.is_stable());
+        try {
+            const NcfMargin m = ncf_margin(shaped(p));
+            ++solved;
+            for (const CareResult* r : {&m.care_x, &m.care_z}) {
+                CHECK(r->rel_residual <= std::sqrt(kEps));
+                CHECK(r->closed_loop_abscissa < 0.0);
+            }
+        } catch (const NumericalFailure& e) {
+            ++refused;
+            const std::string msg = e.what();
+            INFO(msg);
+            CHECK(msg.find("no stabilizing solution") == std::string::npos);
+            CHECK(msg.find("not stabilizable") == std::string::npos);
+            CHECK(msg.find("not detectable") == std::string::npos);
+            CHECK(msg.find("on the imaginary axis") == std::string::npos);
+            CHECK(msg.find("too ill-conditioned") != std::string::npos);
+        }
+    }
+    INFO("solved " << solved << ", refused " << refused);
+    CHECK(solved >= 375);  // observed 384 of 400 with this generator
+}
+
+TEST_CASE("care: survey of 2000 seeded stable plants (counts by outcome)", "[.care_survey]") {
+    int solved = 0, split = 0, axis = 0, cl = 0, illcond = 0, stabil = 0, other = 0, unstable = 0;
+    for (unsigned seed = 1; seed <= 2000; ++seed) {
+        const Plant p = random_plant(seed);
+        if (!p.G.is_stable()) {
+            ++unstable;
+            continue;
+        }
+        try {
+            const NcfMargin m = ncf_margin(shaped(p));
+            ++solved;
+        } catch (const std::exception& e) {
+            const std::string msg = e.what();
+            if (msg.find("stable eigenvalues, expected") != std::string::npos) ++split;
+            else if (msg.find("imaginary axis") != std::string::npos) ++axis;
+            else if (msg.find("closed loop A - G X is not stable") != std::string::npos) ++cl;
+            else if (msg.find("too ill-conditioned") != std::string::npos) ++illcond;
+            else if (msg.find("not stabilizable") != std::string::npos) ++stabil;
+            else ++other;
+            WARN("seed " << seed << ": " << msg);
+        }
+    }
+    WARN("solved " << solved << ", split " << split << ", axis " << axis << ", closed loop " << cl
+                   << ", too ill-conditioned " << illcond << ", not stabilizable " << stabil << ", other " << other
+                   << ", unstable plant " << unstable);
+}
