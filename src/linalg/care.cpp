@@ -504,10 +504,10 @@ CareResult care_schur(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd
                            : "");
         return res;
     }
-    // Residual acceptance on every path. verified_tol = 1e3·n·eps is the level the Schur method
-    // reaches unrefined on well-conditioned problems (test_linalg.cpp) and the refined one
-    // reaches on all of them; a larger residual (1.1e-4 was once accepted with a well
-    // conditioned U11) means the Schur vectors lost digits to an ill-conditioned Hamiltonian.
+    // Residual acceptance on every path: kAcceptTol = √eps for a plain Schur solve (see its
+    // comment: above it the Schur vectors lost digits to an ill-conditioned Hamiltonian; a
+    // relative residual of 1.1e-4 was once accepted with a well-conditioned U11), and
+    // verified_tol = 1e3·n·eps for a rescaled one (as before, the level it was tested at).
     // Refine by Newton–Kleinman with exact line search from this X (stabilizing, just checked;
     // it converges to the stabilizing solution from any stabilizing start when G ≥ 0, and every
     // step is checked otherwise), and accept only at verified_tol with A − G X still stable.

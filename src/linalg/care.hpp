@@ -67,6 +67,16 @@ struct CareResult {
 /// from X = 0 when A is stable. Such a solution is accepted only with relative residual
 /// ≤ 1e3·n·eps and A − G X stable.
 ///
+/// Residual acceptance: an unrescaled Schur solution is accepted only with relative residual
+/// ≤ √eps after its Newton refinement; above that Newton–Kleinman with exact line search is
+/// run from it, and it is refused ("too ill-conditioned ...") if that does not reach √eps.
+///
+/// Stable A with G, Q ≥ 0 (the stabilizing solution exists): a failure of the Schur method
+/// (eigenvalue split, closed loop, residual) is not reported as non-existence; care() then
+/// runs Newton–Kleinman with line search from X = 0 and accepts it at relative residual ≤ √eps
+/// with A − G X stable, or refuses with "too ill-conditioned to compute to verified accuracy"
+/// (naming the Schur failure, the Newton stop reason and min |λ(A)| / ‖A‖).
+///
 /// Failure (ok = false) reasons: Hamiltonian eigenvalues on the imaginary axis
 /// (|Re λ| ≤ 100·√eps·(1 + |λ|)); wrong number of stable eigenvalues; "(A, G) is not
 /// stabilizable" only when the PBH test on the eigenvalues of A with Re λ ≥ 0 finds one not
