@@ -176,9 +176,9 @@ TEST_CASE("care: an unstabilizable problem names the unreached eigenvalue (PBH)"
 
 TEST_CASE("care: 400 seeded stable plants: no false claim of non-existence, solved ones verified", "[care]") {
     // Every plant is stable, so for both equations of Eq. (6) the stabilizing solution exists.
-    // Before this change 6 of these 400 were refused with "N stable eigenvalues, expected M (no
-    // stabilizing solution)" or "on the imaginary axis", and some accepted with a relative
-    // residual up to 0.28. Now a refusal must give the true reason (too ill-conditioned to
+    // Before this change 2 of these 400 were refused with "N stable eigenvalues, expected M (no
+    // stabilizing solution)" or "on the imaginary axis" (6 more with "closed loop not stable"),
+    // and some accepted with a relative residual up to 0.28. Now a refusal must give the true reason (too ill-conditioned to
     // verify), and an accepted solution has residual <= sqrt(eps) (care()'s acceptance bound,
     // kAcceptTol) and a stable closed loop.
     int solved = 0, refused = 0;
