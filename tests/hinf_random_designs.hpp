@@ -27,6 +27,7 @@
 #include "lti/transfer_function.hpp"
 #include "synthesis/loop_shaping.hpp"
 #include "synthesis/ncf.hpp"
+#include "verify/checks.hpp"
 
 namespace dobshape::test {
 
@@ -39,20 +40,8 @@ struct RandomDesign {
 
 /// sigma_max of T(jw) by a dense LU in complex<long double> on the realization as given
 /// (w = +inf gives sigma_max(D)). Relative accuracy ~ 1e-19 times the conditioning of jwI - A.
-inline long double sigma_max_ld(const StateSpace& sys, double w) {
-    using cl = std::complex<long double>;
-    using MXl = Eigen::Matrix<cl, Eigen::Dynamic, Eigen::Dynamic>;
-    const Index n = sys.nx();
-    MXl G = sys.D.cast<long double>().cast<cl>();
-    if (n > 0 && std::isfinite(w)) {
-        MXl M = -sys.A.cast<long double>().cast<cl>();
-        for (Index i = 0; i < n; ++i) M(i, i) += cl(0.0L, static_cast<long double>(w));
-        const MXl X = M.partialPivLu().solve(MXl(sys.B.cast<long double>().cast<cl>()));
-        G += sys.C.cast<long double>().cast<cl>() * X;
-    }
-    if (G.cols() == 1 || G.rows() == 1) return std::sqrt(G.cwiseAbs2().sum());
-    return Eigen::JacobiSVD<MXl>(G).singularValues()(0);
-}
+/// (verify::sigma_max_long_double, the evaluator the design tool's own check uses.)
+inline long double sigma_max_ld(const StateSpace& sys, double w) { return verify::sigma_max_long_double(sys, w); }
 
 /// One seeded random design, or nullopt when ncfsyn rejects it (e.g. a weight that is not
 /// minimal by chance; the caller draws the next seed).

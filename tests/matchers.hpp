@@ -4,9 +4,19 @@
 ///        and prints both on failure.
 #include <Eigen/Dense>
 #include <catch2/catch.hpp>
+#include <initializer_list>
 #include <sstream>
 
 namespace dobshape::test {
+
+/// An r x c matrix from its entries in row-major order (v must hold r*c values).
+inline Eigen::MatrixXd mat(Eigen::Index r, Eigen::Index c, std::initializer_list<double> v) {
+    Eigen::MatrixXd M(r, c);
+    auto it = v.begin();
+    for (Eigen::Index i = 0; i < r; ++i)
+        for (Eigen::Index j = 0; j < c; ++j) M(i, j) = *it++;
+    return M;
+}
 
 /// Matches when ||actual - expected||_max <= abs_tol + rel_tol * ||expected||_max.
 class MatrixNear : public Catch::MatcherBase<Eigen::MatrixXd> {

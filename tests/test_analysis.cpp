@@ -25,13 +25,7 @@ constexpr double kPi = std::numbers::pi;
 // The paper's plant G_x = k wn^2 / (s^2 + 2 zeta wn s + wn^2).
 constexpr double kK = 7.708, kWn = 510.5, kZeta = 0.0035;
 
-MatrixXd mat(Index r, Index c, std::initializer_list<double> v) {
-    MatrixXd M(r, c);
-    auto it = v.begin();
-    for (Index i = 0; i < r; ++i)
-        for (Index j = 0; j < c; ++j) M(i, j) = *it++;
-    return M;
-}
+using dobshape::test::mat;
 
 /// k/(s/a + 1) (first-order low pass with pole -a and DC gain k).
 StateSpace lowpass(double a, double k) { return StateSpace(mat(1, 1, {-a}), mat(1, 1, {a}), mat(1, 1, {k}), mat(1, 1, {0.0})); }

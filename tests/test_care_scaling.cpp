@@ -164,15 +164,7 @@ TEST_CASE("care: a seeded suite of stable plants is never refused with a false r
     CHECK(solved >= 55);  // observed 58 of 60 with this generator
 }
 
-TEST_CASE("care: an unstabilizable problem names the unreached eigenvalue (PBH)", "[care]") {
-    MatrixXd A(2, 2);
-    A << 1.0, 0.0, 0.0, -1.0;
-    MatrixXd G = MatrixXd::Zero(2, 2);
-    G(1, 1) = 1.0;
-    const CareResult r = care(A, G, MatrixXd::Identity(2, 2));
-    CHECK_FALSE(r.ok);
-    CHECK_THAT(r.failure, Catch::Contains("not stabilizable") && Catch::Contains("eigenvalue 1 "));
-}
+// The unstabilizable example (PBH names the unreached eigenvalue) is in test_linalg.cpp.
 
 TEST_CASE("care: 400 seeded stable plants: no false claim of non-existence, solved ones verified", "[care]") {
     // Every plant is stable, so for both equations of Eq. (6) the stabilizing solution exists.

@@ -15,6 +15,7 @@
 
 #include "analysis/hinf_norm.hpp"
 #include "hinf_random_designs.hpp"
+#include "matchers.hpp"
 #include "lti/interconnect.hpp"
 
 using namespace dobshape;
@@ -97,13 +98,7 @@ PropertyStats property_test(std::uint32_t seed0, int count) {
     return st;
 }
 
-MatrixXd mat(Index r, Index c, std::initializer_list<double> v) {
-    MatrixXd M(r, c);
-    auto it = v.begin();
-    for (Index i = 0; i < r; ++i)
-        for (Index j = 0; j < c; ++j) M(i, j) = *it++;
-    return M;
-}
+using dobshape::test::mat;
 
 /// 1/(s^2 + 2 zeta wn s + wn^2) in the scaled form x1' = wn x2, x2' = -wn x1 - 2 zeta wn x2 + u,
 /// y = x1/wn.

@@ -402,6 +402,8 @@ TEST_CASE("care: failures are reported, not returned as garbage", "[linalg][care
         const CareResult r = care(A, G, MatrixXd::Identity(2, 2));
         CHECK_FALSE(r.ok);
         CHECK_THAT(r.failure, Catch::Contains("U11 singular"));
+        // the PBH test names the unreached eigenvalue
+        CHECK_THAT(r.failure, Catch::Contains("not stabilizable") && Catch::Contains("eigenvalue 1 "));
     }
     SECTION("malformed input throws InvalidArgument") {
         const MatrixXd I2 = MatrixXd::Identity(2, 2);

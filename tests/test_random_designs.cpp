@@ -161,21 +161,19 @@ double grid_norm(const StateSpace& sys, const std::vector<double>& w) {
     std::vector<std::pair<double, std::size_t>> v;
     for (std::size_t k = 0; k < w.size(); ++k) v.emplace_back(fr.sigma_max(w[k]), k);
     std::sort(v.rbegin(), v.rend());
-    double best = v.empty() ? 0.0 : v[0].first, best_ld = 0.0;
+    double best_ld = 0.0;
     for (std::size_t t = 0; t < std::min<std::size_t>(4, v.size()); ++t) {
         const std::size_t k = v[t].second;
         double a = k > 0 ? w[k - 1] : w[k], b = k + 1 < w.size() ? w[k + 1] : w[k];
         for (int it = 0; it < 60 && b > a; ++it) {
             const double m1 = a + (b - a) / 3.0, m2 = b - (b - a) / 3.0;
             const double f1 = fr.sigma_max(m1), f2 = fr.sigma_max(m2);
-            best = std::max({best, f1, f2});
             if (f1 < f2) a = m1;
             else b = m2;
         }
         best_ld = std::max({best_ld, static_cast<double>(dobshape::test::sigma_max_ld(sys, 0.5 * (a + b))),
                             static_cast<double>(dobshape::test::sigma_max_ld(sys, w[k]))});
     }
-    (void)best;
     return best_ld;
 }
 

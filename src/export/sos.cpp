@@ -170,21 +170,22 @@ Zpk siso_zpk(const StateSpace& G) {
     // when it disagrees and D is negligible (<= 1e-12 of the peak response: below the accuracy
     // to which the response itself is known), the zeros of the strictly proper model are used.
     const std::vector<double> w = verify::probe_frequencies({&m});
+    const FrequencyResponse fr(m);
+    double peak = 0.0;
+    std::vector<cd> h(w.size());
+    for (std::size_t k = 0; k < w.size(); ++k) h[k] = fr.at(w[k])(0, 0), peak = std::max(peak, std::abs(h[k]));
     auto mismatch = [&](const Zpk& c) {
-        const FrequencyResponse fr(m);
-        double peak = 0.0, worst = 0.0;
-        std::vector<cd> h(w.size());
-        for (std::size_t k = 0; k < w.size(); ++k) h[k] = fr.at(w[k])(0, 0), peak = std::max(peak, std::abs(h[k]));
+        double worst = 0.0;
         for (std::size_t k = 0; k < w.size(); ++k)
             if (std::isfinite(std::abs(h[k])))
                 worst = std::max(worst, std::abs(c(cd(0.0, w[k])) - h[k]) / (1e-6 * std::abs(h[k]) + 1e-9 * peak));
-        return std::pair{worst, peak};
+        return worst;
     };
-    const auto [r0, peak] = mismatch(z);
+    const double r0 = mismatch(z);
     if (r0 <= 1.0 || !(std::abs(m.D(0, 0)) <= 1e-12 * peak) || m.D(0, 0) == 0.0) return z;
     const StateSpace m0(m.A, m.B, m.C, MatrixXd::Zero(1, 1), m.Ts);
     const Zpk z0 = zpk_of_minimal(m0);
-    return mismatch(z0).first < r0 ? z0 : z;
+    return mismatch(z0) < r0 ? z0 : z;
 }
 
 Zpk tustin_zpk(const Zpk& G, double Ts, double prewarp_rad_s) {

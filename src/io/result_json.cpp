@@ -37,10 +37,7 @@ json care_json(const CareResult& c) {
 }
 
 /// JSON numbers must be finite; ±inf (e.g. a DC gain at a pole at s = 0) becomes a string.
-json num(double v) {
-    if (std::isfinite(v)) return v;
-    return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-}
+json num(double v) { return verify::json_number(v); }
 
 std::string fmt(double v) {
     char b[40];
@@ -83,8 +80,7 @@ DesignRun run_design(const DesignSpec& spec) {
         // verified state space: both are lossy for high-order or stiff Q (transmission zeros
         // near a tiny feedthrough, expansion of roots spread over decades); the ss is always
         // printed and always checked against Eqs. (9)/(10).
-        const std::vector<double> wq = verify::probe_frequencies({&*r.Q_min});
-        r.Q_zpk_mismatch = verify::zpk_ss_mismatch(*r.Q_zpk, *r.Q_min, wq);
+        r.Q_zpk_mismatch = verify::zpk_realization_mismatch(*r.Q_zpk, *r.Q_min, 1e-6).ratio;
         r.Q_zpk_verified = r.Q_zpk_mismatch <= 1.0;
         r.Q_tf_mismatch = verify::tf_realization_mismatch(to_tf(*r.Q_zpk), *r.Q_min, 1e-6).ratio;
         r.Q_tf_verified = r.Q_zpk_verified && r.Q_tf_mismatch <= 1.0;
@@ -116,7 +112,6 @@ verify::Report verify_design(const DesignRun& r) {
     const LoopShapingDesign& d = r.design;
     const DesignSpec& spec = r.spec;
     verify::Report v;
-    constexpr double kEps = std::numeric_limits<double>::epsilon();
 
     // 1. Internal stability, from the raw matrices (not through interconnect.hpp).
     const double a_direct = verify::closed_loop_abscissa_direct(spec.plant, d.K);
@@ -290,7 +285,6 @@ verify::Report verify_design(const DesignRun& r) {
             v.add("q_tf_matches_ss",
                   "printed Q polynomials num/den (Horner, with its own rounding bound) against the printed state space",
                   r.Q_tf_mismatch, "<=", 1.0);
-        (void)kEps;
     }
     return v;
 }

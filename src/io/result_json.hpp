@@ -36,7 +36,7 @@ struct DesignRun {
     std::optional<Zpk> Q_zpk;          ///< zeros/poles/gain of Q
     verify::CheckedReduction Q_reduction;  ///< how Q_min was obtained from Q (checked minreal)
     bool Q_zpk_verified = false;       ///< Q_zpk reproduces Q_min (else not printed)
-    double Q_zpk_mismatch = 0.0;       ///< verify::zpk_ss_mismatch(Q_zpk, Q_min)
+    double Q_zpk_mismatch = 0.0;       ///< verify::zpk_realization_mismatch(Q_zpk, Q_min, 1e-6).ratio
     bool Q_tf_verified = false;        ///< to_tf(Q_zpk) reproduces Q_min (else not printed)
     double Q_tf_mismatch = 0.0;
     verify::Report verification;       ///< the independent checks (all passed when run_design returns)

@@ -100,15 +100,16 @@ const Check* Report::first_failure() const {
     return nullptr;
 }
 
+nlohmann::json json_number(double v) {
+    if (std::isfinite(v)) return v;
+    return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+}
+
 nlohmann::json Report::to_json() const {
-    auto num = [](double v) -> nlohmann::json {
-        if (std::isfinite(v)) return v;
-        return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
-    };
     nlohmann::json j = nlohmann::json::object();
     for (const Check& c : checks)
-        j[c.name] = {{"passed", c.passed}, {"measured", num(c.measured)}, {"relation", c.relation},
-                     {"bound", num(c.bound)}, {"what", c.what}};
+        j[c.name] = {{"passed", c.passed}, {"measured", json_number(c.measured)}, {"relation", c.relation},
+                     {"bound", json_number(c.bound)}, {"what", c.what}};
     j["all_passed"] = all_passed();
     return j;
 }
@@ -188,7 +189,7 @@ Mismatch response_mismatch(const StateSpace& a, const StateSpace& b, const std::
 double closed_loop_abscissa_direct(const StateSpace& G, const StateSpace& K) {
     if (G.Ts != K.Ts || K.nu() != G.ny() || K.ny() != G.nu())
         throw InvalidArgument("closed_loop_abscissa_direct: K must be nu x ny of G with the same sample time");
-    const Index n = G.nx(), nk = K.nx(), ny = G.ny(), nu = G.nu();
+    const Index n = G.nx(), nk = K.nx(), ny = G.ny();
     // y = C x + D u, u = Ck xk + Dk y  =>  (I - D Dk) y = C x + D Ck xk.
     const MatrixXd E = MatrixXd::Identity(ny, ny) - G.D * K.D;
     const Eigen::FullPivLU<MatrixXd> lu(E);
@@ -198,7 +199,6 @@ double closed_loop_abscissa_direct(const StateSpace& G, const StateSpace& K) {
     Cy = lu.solve(Cy);  // y = Cy [x; xk]
     MatrixXd Cu = K.D * Cy;  // u = Cu [x; xk]
     Cu.rightCols(nk) += K.C;
-    (void)nu;
     MatrixXd A = MatrixXd::Zero(n + nk, n + nk);
     A.topLeftCorner(n, n) = G.A;
     A.bottomRightCorner(nk, nk) = K.A;
@@ -288,11 +288,6 @@ Mismatch tf_realization_mismatch(const TransferFunction& tf, const StateSpace& s
         const double b = std::abs(h) * ((an > 0.0 ? bn / an : 0.0) + bd / ad) + (an > 0.0 ? 0.0 : bn / ad);
         return {h, b};
     });
-}
-
-double zpk_ss_mismatch(const Zpk& zpk, const StateSpace& ss, const std::vector<double>& w) {
-    (void)w;
-    return zpk_realization_mismatch(zpk, ss, 1e-6).ratio;
 }
 
 Mismatch zpk_realization_mismatch(const Zpk& zpk, const StateSpace& ss, double rel) {

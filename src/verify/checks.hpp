@@ -39,6 +39,9 @@ struct Check {
     bool passed = false;
 };
 
+/// A finite number as a JSON number; NaN and ±inf (not JSON numbers) as "nan", "inf", "-inf".
+nlohmann::json json_number(double v);
+
 /// A list of checks; a result is printed only when every check passed.
 struct Report {
     std::vector<Check> checks;
@@ -121,8 +124,5 @@ Mismatch tf_realization_mismatch(const TransferFunction& tf, const StateSpace& s
 /// As tf_realization_mismatch() for zeros/poles/gain (the product form is evaluated directly).
 Mismatch zpk_realization_mismatch(const Zpk& zpk, const StateSpace& ss, double rel);
 
-/// zpk_realization_mismatch(zpk, ss, 1e-6).ratio (the points \p w are those of the ss; kept
-/// for the call sites that name them).
-double zpk_ss_mismatch(const Zpk& zpk, const StateSpace& ss, const std::vector<double>& w);
 
 }  // namespace dobshape::verify
