@@ -1,4 +1,4 @@
-// Benchmark of the whole `dobshape design` process on the paper's spec (issue 7):
+// Benchmark of the whole `dobshape design` process on the paper's spec:
 // posix_spawn of the built binary, stdout to /dev/null, wait. Target: dominated by process
 // start, a few milliseconds.
 #include <fcntl.h>

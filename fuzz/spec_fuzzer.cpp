@@ -1,4 +1,4 @@
-// libFuzzer target for the design-spec parser (issue 7).
+// libFuzzer target for the design-spec parser.
 //
 // Build (clang from Debian; not part of the default CMake build), seed corpus, run:
 //   mkdir -p build-fuzz/corpus && cp tests/bad_specs/*.json paper_repro/*.json build-fuzz/corpus/

@@ -11,7 +11,7 @@
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
 #include "analysis/reduction.hpp"
-#include "linalg/lyapunov.hpp"
+#include "lti/gramians.hpp"
 #include "synthesis/ncf.hpp"
 #include "design.hpp"
 #include "lti/interconnect.hpp"

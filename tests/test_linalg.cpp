@@ -1,5 +1,5 @@
-// Tests for src/linalg: balancing, ordered complex Schur form, Lyapunov/Stein equations,
-// Gramians / Hankel singular values and the CARE solver.
+// Tests for src/linalg: balancing, ordered complex Schur form, Lyapunov/Stein equations
+// and the CARE solver (the Gramians of a model are tested in test_lti.cpp).
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -216,50 +216,6 @@ TEST_CASE("dlyap solves A X A^T - X + Q = 0", "[linalg][lyap]") {
                IsNear(MatrixXd::Constant(1, 1, 4.0), 8 * kEps));  // a few roundings
     CHECK_THROWS_AS(dlyap(MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 2)), NumericalFailure);
     CHECK_THROWS_AS(dlyap(MatrixXd::Identity(2, 2), MatrixXd::Identity(2, 3)), InvalidArgument);
-}
-
-TEST_CASE("gramians and Hankel singular values", "[linalg][lyap]") {
-    // 1/(s+1): P = Q = 1/2, sigma = 1/2.
-    const StateSpace g1(MatrixXd::Constant(1, 1, -1.0), MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1),
-                        MatrixXd::Zero(1, 1));
-    const Gramians gr = gramians(g1);
-    CHECK_THAT(gr.P, IsNear(MatrixXd::Constant(1, 1, 0.5), 4 * kEps));  // a couple of roundings
-    CHECK_THAT(gr.Q, IsNear(MatrixXd::Constant(1, 1, 0.5), 4 * kEps));
-    const VectorXd h1 = hankel_singular_values(g1);
-    REQUIRE(h1.size() == 1);
-    CHECK(h1(0) == Approx(0.5).epsilon(1e-14));  // sqrt and eigen-decompositions: few ulps
-
-    // 1/((s+1)(s+2)) in a realization with a non-minimal (uncontrollable) third state:
-    // sigma = sqrt(eig(P Q)) of the minimal part, plus an exact 0 (semidefinite Gramian).
-    MatrixXd A(3, 3);
-    A << -1.0, 1.0, 0.0, 0.0, -2.0, 0.0, 0.0, 0.0, -3.0;
-    MatrixXd B(3, 1);
-    B << 0.0, 1.0, 0.0;
-    MatrixXd C(1, 3);
-    C << 1.0, 0.0, 1.0;
-    const StateSpace g2(A, B, C, MatrixXd::Zero(1, 1));
-    const VectorXd h2 = hankel_singular_values(g2);
-    const Gramians gg = gramians(g2);
-    Eigen::EigenSolver<MatrixXd> es(gg.P * gg.Q, false);
-    VectorXd ref = es.eigenvalues().real().cwiseMax(0.0).cwiseSqrt();
-    std::sort(ref.data(), ref.data() + ref.size(), [](double a, double b) { return a > b; });
-    REQUIRE(h2.size() == 3);
-    // Well-conditioned 3x3 problem: agreement to 1e-12 relative to sigma_1 (sqrt of a
-    // rounding-level eigenvalue of P Q is ~1e-8, hence the absolute tolerance for sigma_3).
-    CHECK(std::abs(h2(0) - ref(0)) <= 1e-12 * ref(0));
-    CHECK(std::abs(h2(1) - ref(1)) <= 1e-12 * ref(0));
-    CHECK(h2(2) <= 1e-7 * ref(0));
-    CHECK(h2(0) >= h2(1));
-    CHECK(h2(1) >= h2(2));
-    CHECK(h2.allFinite());
-
-    // Unstable or discrete models are refused.
-    const StateSpace un(MatrixXd::Constant(1, 1, 1.0), MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1),
-                        MatrixXd::Zero(1, 1));
-    CHECK_THROWS_AS(gramians(un), NumericalFailure);
-    const StateSpace dis(MatrixXd::Constant(1, 1, 0.5), MatrixXd::Ones(1, 1), MatrixXd::Ones(1, 1),
-                         MatrixXd::Zero(1, 1), 0.1);
-    CHECK_THROWS_AS(hankel_singular_values(dis), NumericalFailure);
 }
 
 // ----------------------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <complex>
 
 #include "analysis/freqresp.hpp"
+#include "analysis/low_frequency_match.hpp"
 #include "lti/discretize.hpp"
 #include "lti/interconnect.hpp"
 #include "sim/disturbance.hpp"

@@ -4,7 +4,7 @@
 #include <limits>
 #include <string>
 
-#include "linalg/lyapunov.hpp"
+#include "lti/gramians.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape {

@@ -34,6 +34,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "analysis/low_frequency_match.hpp"
 #include "export/sos.hpp"
 #include "io/result_json.hpp"
 #include "lti/discretize.hpp"

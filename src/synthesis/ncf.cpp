@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "linalg/lyapunov.hpp"
+#include "lti/gramians.hpp"
 
 namespace dobshape {
 

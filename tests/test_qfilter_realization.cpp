@@ -56,7 +56,7 @@ double max_rel_diff_fr(const StateSpace& Q, const std::vector<double>& w) {
 
 }  // namespace
 
-TEST_CASE("q_filter: one copy of K G, same response as the two-copy form", "[synthesis][dob][issue7]") {
+TEST_CASE("q_filter: one copy of K G, same response as the two-copy form", "[synthesis][dob][qfilter]") {
     const auto& cs = paper::case_study();
     const auto& pd = paper::paper_design();
     // 0.1 rad/s .. 1e8 rad/s: beyond the fastest pole of either controller (W_x1's 1.2e7 rad/s).
@@ -88,7 +88,7 @@ TEST_CASE("q_filter: one copy of K G, same response as the two-copy form", "[syn
     }
 }
 
-TEST_CASE("q_filter: paper channel order, DC gain and relative degree as before", "[synthesis][dob][issue7]") {
+TEST_CASE("q_filter: paper channel order, DC gain and relative degree as before", "[synthesis][dob][qfilter]") {
     const auto& cs = paper::case_study();
     const auto& pd = paper::paper_design();
     const QFilterAnalysis qa = analyze_q_filter(cs.Gx, pd.dob.K);
@@ -108,7 +108,7 @@ TEST_CASE("q_filter: paper channel order, DC gain and relative degree as before"
     CHECK(std::abs(std::pow(10.0, qa.dc_gain_db / 20.0) - dc2) <= 1e-12 * dc2);
 }
 
-TEST_CASE("q_filter: x-channel realization order is nx(K_x) + nx(G_x), minimal after minreal", "[synthesis][dob][issue7]") {
+TEST_CASE("q_filter: x-channel realization order is nx(K_x) + nx(G_x), minimal after minreal", "[synthesis][dob][qfilter]") {
     const auto& cs = paper::case_study();
     const auto& pd = paper::paper_design();
     const StateSpace Q = q_filter(cs.Gx, pd.x.K);
