@@ -1,0 +1,48 @@
+#pragma once
+/// \file mu_detail.hpp
+/// \brief Internals shared by the μ sources (mu_structure.cpp, mu_upper.cpp, mu_lower.cpp,
+///        mu_sweep.cpp): block offsets, input checks, the small fixed-capacity matrix type,
+///        and the upper-bound routine the sweep calls directly. Private to src/robust: users
+///        include robust/mu.hpp.
+#include <complex>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "robust/mu.hpp"
+
+namespace dobshape::mu_detail {
+
+using cd = std::complex<double>;
+
+inline constexpr double kEps = std::numeric_limits<double>::epsilon();
+inline constexpr cd kJ(0.0, 1.0);
+inline bool is_scalar_type(BlockType t) { return t != BlockType::ComplexFull; }
+inline std::vector<Index> offsets(const BlockStructure& s) {
+    std::vector<Index> o;
+    Index a = 0;
+    for (const Block& b : s.blocks) {
+        o.push_back(a);
+        a += b.size;
+    }
+    return o;
+}
+inline void check_matrix(const MatrixXcd& M, const BlockStructure& s, const char* who) {
+    s.validate();
+    if (M.rows() != s.dim() || M.cols() != s.dim())
+        throw InvalidArgument(std::string(who) + ": M must be " + std::to_string(s.dim()) + "x" + std::to_string(s.dim()));
+    if (!M.allFinite()) throw InvalidArgument(std::string(who) + ": M has non-finite entries");
+}
+
+/// The upper-bound machinery is written once for a complex matrix type CM: MatrixXcd in
+/// general, and a dynamic matrix with a small compile-time maximum size (no heap
+/// allocation in the inner loop) when dim ≤ kSmall — the Fig. 9 problem is 3×3.
+inline constexpr Index kSmall = 4;
+using SmallCMat = Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, kSmall>;
+
+/// The D–G (use_g) or complex D (!use_g, \p s already complexified) upper bound of mu.hpp,
+/// without the input check; \p warm and \p lower_known as mu_upper_mixed(). mu_upper.cpp.
+MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
+                        const MuUpperBound* warm, double lower_known);
+
+}  // namespace dobshape::mu_detail
