@@ -51,12 +51,18 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 # --- the synthesis library: one folder per concept under src/ -------------------
 file(GLOB_RECURSE DOBSHAPE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(dobshape STATIC ${DOBSHAPE_SOURCES})
-target_include_directories(dobshape PUBLIC ${CMAKE_SOURCE_DIR}/src)
+add_library(dobshape::dobshape ALIAS dobshape)
+# Headers as "synthesis/loop_shaping.hpp": src/ in the build tree, include/dobshape installed.
+target_include_directories(dobshape PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+                                           $<INSTALL_INTERFACE:include/dobshape>)
+target_compile_features(dobshape PUBLIC cxx_std_20)
 target_link_libraries(dobshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
 target_compile_options(dobshape PRIVATE ${DOBSHAPE_WARNINGS})
-# Eigen's own headers trip -Wold-style-cast etc.; mark them as system headers.
+# Eigen's own headers trip -Wold-style-cast etc.; mark them as system headers. (Build tree
+# only: an installed consumer gets them from the imported Eigen3::Eigen, which CMake treats as
+# system headers anyway.)
 get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(dobshape SYSTEM PUBLIC ${_eigen_inc})
+target_include_directories(dobshape SYSTEM PUBLIC $<BUILD_INTERFACE:${_eigen_inc}>)
 
 # --- the paper's case study, defined once -----------------------------------------
 file(GLOB DOBSHAPE_PAPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/paper_repro/lib/*.cpp)
@@ -90,6 +96,10 @@ target_compile_options(dobshape_tests PRIVATE ${DOBSHAPE_WARNINGS})
 list(APPEND CMAKE_MODULE_PATH ${Catch2_DIR})
 include(Catch)
 catch_discover_tests(dobshape_tests)
+# The library's layers include one way only (core -> linalg -> lti -> analysis/synthesis ->
+# robust/sim/verify/report -> io/export -> cli; tests/layers_check.cmake, README "Layout").
+add_test(NAME layers_check
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/tests/layers_check.cmake)
 
 # --- benchmarks (make bench), never timed tests -------------------------------------
 file(GLOB DOBSHAPE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
@@ -97,7 +107,7 @@ add_executable(dobshape_bench ${DOBSHAPE_BENCH_SOURCES})
 target_link_libraries(dobshape_bench PRIVATE dobshape_paper)
 target_compile_options(dobshape_bench PRIVATE ${DOBSHAPE_WARNINGS})
 
-# --- command line tool (issue 7) ---------------------------------------------------
+# --- command line tool ---------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)
 add_executable(dobshape_cli ${CMAKE_SOURCE_DIR}/cli/dobshape_main.cpp)
 set_target_properties(dobshape_cli PROPERTIES OUTPUT_NAME dobshape)
@@ -111,18 +121,36 @@ target_compile_definitions(dobshape_bench PRIVATE DOBSHAPE_CLI_PATH="$<TARGET_FI
 add_dependencies(dobshape_tests dobshape_cli)
 add_dependencies(dobshape_bench dobshape_cli)
 # Installed with the project: the CLI, the library and its headers (include/dobshape/<concept>/,
-# used as -I<prefix>/include/dobshape; Eigen and nlohmann-json come from the system).
+# used as -I<prefix>/include/dobshape; Eigen and nlohmann-json come from the system), and the
+# library as a CMake package (find_package(dobshape) -> dobshape::dobshape) and for pkg-config.
 install(TARGETS dobshape_cli RUNTIME DESTINATION bin)
-install(TARGETS dobshape ARCHIVE DESTINATION lib)
-install(DIRECTORY ${CMAKE_SOURCE_DIR}/src/ DESTINATION include/dobshape FILES_MATCHING PATTERN "*.hpp")
+install(TARGETS dobshape EXPORT dobshapeTargets ARCHIVE DESTINATION lib)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/src/ DESTINATION include/dobshape FILES_MATCHING PATTERN "*.hpp"
+        PATTERN "*_detail.hpp" EXCLUDE)
+include(CMakePackageConfigHelpers)
+set(DOBSHAPE_CMAKE_DIR lib/cmake/dobshape)
+install(EXPORT dobshapeTargets NAMESPACE dobshape:: DESTINATION ${DOBSHAPE_CMAKE_DIR})
+configure_package_config_file(${CMAKE_SOURCE_DIR}/cmake/dobshapeConfig.cmake.in
+                              ${CMAKE_BINARY_DIR}/dobshapeConfig.cmake INSTALL_DESTINATION ${DOBSHAPE_CMAKE_DIR})
+# 0.x: SameMajorVersion, so a 0.2 would accept a request for 0.1; the API is not frozen yet.
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/dobshapeConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/dobshapeConfig.cmake ${CMAKE_BINARY_DIR}/dobshapeConfigVersion.cmake
+        DESTINATION ${DOBSHAPE_CMAKE_DIR})
+configure_file(${CMAKE_SOURCE_DIR}/cmake/dobshape.pc.in ${CMAKE_BINARY_DIR}/dobshape.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/dobshape.pc DESTINATION lib/pkgconfig)
 # The installed tree on its own: install into a scratch prefix under the build tree, run the CLI
-# from there (tests/install/install_check.cmake).
+# from there, and build a consumer project against it with find_package(dobshape) and with
+# pkg-config (tests/install/install_check.cmake, tests/install/consumer/).
+find_program(DOBSHAPE_PKG_CONFIG NAMES pkg-config pkgconf REQUIRED)
 add_test(NAME install_check
          COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
-                 -DPREFIX=${CMAKE_BINARY_DIR}/install-check -P ${CMAKE_SOURCE_DIR}/tests/install/install_check.cmake)
-# --- end command line tool (issue 7) -----------------------------------------------
+                 -DPREFIX=${CMAKE_BINARY_DIR}/install-check -DCXX=${CMAKE_CXX_COMPILER}
+                 -DLAUNCHER=${DOBSHAPE_CCACHE} -DPKG_CONFIG=${DOBSHAPE_PKG_CONFIG}
+                 -P ${CMAKE_SOURCE_DIR}/tests/install/install_check.cmake)
+# --- end command line tool -----------------------------------------------------------
 
-# --- sanitizers (issue 7): test and CLI targets -------------------------------------
+# --- sanitizers: test and CLI targets ------------------------------------------------
 # GCC's manual notes that sanitizers raise the rate of false -Wmaybe-uninitialized warnings.
 # Observed with g++ 12 at -O1 -fsanitize=address,undefined in libstdc++'s <regex>
 # (std::function inside regex_automaton.h, pulled in by Catch2's main, tests/main.cpp); the
@@ -131,4 +159,4 @@ if(DOBSHAPE_SANITIZE)
   target_compile_options(dobshape_tests PRIVATE -Wno-error=maybe-uninitialized)
   target_compile_options(dobshape_cli PRIVATE -Wno-error=maybe-uninitialized)
 endif()
-# --- end sanitizers (issue 7) -------------------------------------------------------
+# --- end sanitizers -----------------------------------------------------------------
