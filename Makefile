@@ -32,8 +32,15 @@ FIG_NAMES  := $(notdir $(basename $(FIG_SCRIPTS)))
 FIG_PNG    := $(addprefix $(FIGDIR)/,$(addsuffix .png,$(FIG_NAMES)))
 FIG_PDF    := $(addprefix $(FIGDIR)/,$(addsuffix .pdf,$(FIG_NAMES)))
 
+# What each command builds (CMake targets): make figures and make check only the library, the
+# case study, the generators and the ledger; the tests, the benchmarks and the CLI are built by
+# the commands that use them (make unit, make bench). make build builds everything.
+FIGURE_TARGETS := $(GENERATORS) ledger
+UNIT_TARGETS   := dobshape_tests dobshape_cli
+BENCH_TARGETS  := dobshape_bench dobshape_cli
+
 .DELETE_ON_ERROR:
-.PHONY: all deps build unit test test-slow generators figures check bench clean
+.PHONY: all deps build build-figures build-unit unit test test-slow generators figures check bench clean
 
 all: figures
 
@@ -48,7 +55,15 @@ build: $(BUILD)/CMakeCache.txt
 	@.ci/deps.sh --check || .ci/deps.sh
 	$(CMAKE) --build $(BUILD) -j$(JOBS)
 
-unit: build
+build-figures: $(BUILD)/CMakeCache.txt
+	@.ci/deps.sh --check || .ci/deps.sh
+	$(CMAKE) --build $(BUILD) -j$(JOBS) --target $(FIGURE_TARGETS)
+
+build-unit: $(BUILD)/CMakeCache.txt
+	@.ci/deps.sh --check || .ci/deps.sh
+	$(CMAKE) --build $(BUILD) -j$(JOBS) --target $(UNIT_TARGETS)
+
+unit: build-unit
 	ctest --test-dir $(BUILD) --output-on-failure -j$(JOBS)
 
 # The README's test command (and CI's): unit tests, then the reproduction checks (a broken
@@ -60,7 +75,7 @@ test:
 	$(MAKE) --no-print-directory check
 	$(MAKE) --no-print-directory docs-check
 
-test-slow: build
+test-slow: build-unit
 	$(BIN)/dobshape_tests "[.slow]"
 
 # A generator's rows depend on its binary (rebuilt by CMake only when its sources change).
@@ -77,23 +92,28 @@ $(DATA) $(CLAIMS) $(FIGDIR):
 	mkdir -p $@
 
 
-generators: build
-	$(MAKE) --no-print-directory $(GEN_STAMPS)
+# The generators are independent programs (each writes its own files under $(DATA) and its
+# own $(CLAIMS)/<name>.json, none reads another's), and so are the gnuplot scripts: both run
+# $(JOBS) at a time.
+generators: build-figures
+	$(MAKE) --no-print-directory -j$(JOBS) $(GEN_STAMPS)
 
 figures: generators
-	$(MAKE) --no-print-directory $(FIG_PNG) $(FIG_PDF)
+	$(MAKE) --no-print-directory -j$(JOBS) $(FIG_PNG) $(FIG_PDF)
 	$(BIN)/ledger --claims $(CLAIMS) --out $(BUILD) --no-fail
 
 check: generators
 	$(BIN)/ledger --claims $(CLAIMS) --out $(BUILD)
 
-bench: build
+bench: $(BUILD)/CMakeCache.txt
+	@.ci/deps.sh --check || .ci/deps.sh
+	$(CMAKE) --build $(BUILD) -j$(JOBS) --target $(BENCH_TARGETS)
 	$(BIN)/dobshape_bench --out $(BUILD)/bench.json
 
 clean:
 	rm -rf $(BUILD)
 
-# --- docs (issue 6) ---
+# --- docs: the walkthrough ---
 # make docs        the Doxygen walkthrough: build/docs/html/index.html (warnings are errors).
 #                  Pages: docs/pages/*.md, expanded by docs/build_pages.py (ledger tables from
 #                  build/ledger.json, figures from build/figures); MathJax from libjs-mathjax,
@@ -130,7 +150,7 @@ readme-check: docs
 docs-check: docs
 	python3 docs/check_docs.py --html $(DOCS)/html --pages $(DOCS)/pages --shots $(DOCS)/screenshots --chromium $(CHROMIUM)
 
-# --- sanitizers (issue 7) ----------------------------------------------------------
+# --- sanitizers ---------------------------------------------------------------------
 # make sanitize: the test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
 # -O1 -g1 instead of RelWithDebInfo's -O2 -g: the usual ASan setting (readable stacks, line
 # tables only), and it roughly halves the compile time of the Eigen-heavy sources.
@@ -143,13 +163,13 @@ sanitize:
 	    -DDOBSHAPE_SANITIZE=ON $(CMAKE_FLAGS)
 	$(CMAKE) --build $(ASAN_BUILD) -j$(JOBS) --target dobshape_tests dobshape_cli
 	ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir $(ASAN_BUILD) --output-on-failure -j$(JOBS)
-# --- end sanitizers (issue 7) ------------------------------------------------------
+# --- end sanitizers -----------------------------------------------------------------
 
-# --- install check (issue 7) ----------------------------------------------------------
+# --- install check --------------------------------------------------------------------
 # make install-check: `cmake --install` into $(BUILD)/install-check, then the installed CLI runs
 # --help and `design paper_repro/paper_spec.json` from there (CTest test install_check, also
 # part of make test).
 .PHONY: install-check
-install-check: build
+install-check: build-unit
 	ctest --test-dir $(BUILD) --output-on-failure -R '^install_check$$'
-# --- end install check (issue 7) ------------------------------------------------------
+# --- end install check ----------------------------------------------------------------
