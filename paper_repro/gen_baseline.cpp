@@ -96,22 +96,22 @@ int main(int argc, char** argv) {
         const double q0 = b.Qc.num.back() / b.Qc.den.back();
         ctx.claims.add({"baseline_q_dc_gain", "baseline (not in the paper)", "Q_c(0) of the binomial Q-filter", "", 1.0, q0,
                         0.0, "exact by construction: both constant coefficients are 1", Comparison::Within, "invariant",
-                        "reproduced", ""});
+                        "holds", ""});
         ctx.claims.add({"baseline_q_relative_degree", "baseline, Eq. (11)",
                         "relative degree of Q_c minus that of G_x (Q P_n^-1 proper needs >= 0)", "", 0.0,
                         static_cast<double>(relative_degree(b.Qc) - relative_degree(plant_tf())), 0.0,
-                        "integer, no tolerance", Comparison::AtLeast, "invariant", "reproduced", ""});
+                        "integer, no tolerance", Comparison::AtLeast, "invariant", "holds", ""});
         ctx.claims.add({"baseline_q_cutoff_hz", "baseline (not in the paper)",
                         "-3 dB frequency of Q_c measured on its realization vs the target", "Hz", kBaselineCutoffHz,
                         b.qc_cutoff_hz, 1e-9 * kBaselineCutoffHz,
                         "two bisections to ~1e-13 relative; the sectioned realization of a triple pole adds ~1e-11 "
                         "to |Q|; 1e-9 relative leaves margin",
-                        Comparison::Within, "invariant", "reproduced",
+                        Comparison::Within, "invariant", "holds",
                         "tau = " + f(b.tau, 6) + " s; the loop-shaping Q of Eq. (10) has its -3 dB point at " +
                             f(b.q_ls_cutoff_hz) + " Hz"});
         ctx.claims.add({"baseline_closed_loop_stable", "baseline, Fig. 1(b)",
                         "max Re of the nominal closed-loop poles, classical DOB with K_x", "rad/s", 0.0, cl.abscissa, 0.0,
-                        "strict stability: no tolerance", Comparison::AtMost, "invariant", "reproduced", summary});
+                        "strict stability: no tolerance", Comparison::AtMost, "invariant", "holds", summary});
         // S = (1 − Q)(1 − G K_x)^-1 for the nominal plant, checked pointwise on a grid.
         const FrequencyResponse fs(cl.S), f1q(to_ss(binomial_one_minus_q(kBaselineOrder, kBaselineRelDegree, b.tau))), fx(output_sensitivity(case_study().Gx, paper_design().x.K));
         double worst = 0.0;
@@ -123,7 +123,7 @@ int main(int argc, char** argv) {
                         "max relative |S - (1 - Q_c)(1 - G_x K_x)^-1| over 0.1..1e5 rad/s", "", 0.0, worst, 1e-5,
                         "1 - Q_c from its exact coefficients; the loop holds a defective (triple) hidden mode at -1/tau "
                         "(zeros of (1 - Q)^-1 cancelling poles of Q P_n^-1), sensitivity eps^(1/3) ~ 6e-6: 1e-5",
-                        Comparison::AtMost, "invariant", "reproduced", "measured " + f(worst, 3)});
+                        Comparison::AtMost, "invariant", "holds", "measured " + f(worst, 3)});
 
         // --- sensitivities side by side (figures/baseline_sensitivity.gp) ---------------------
         {
@@ -206,14 +206,14 @@ int main(int argc, char** argv) {
                                  " nm); classical settles into 0.1 nm at " + fixed(t_cl.settle_s, 4) + " s";
         ctx.claims.add({"baseline_sd_loop_stable", "baseline, Sec. 4 conditions",
                         "max |eig| of the 40 kHz classical DOB loop (ZOH plant, residualized+Tustin controller)", "", 1.0,
-                        t_cl.rho, 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "reproduced",
+                        t_cl.rho, 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "holds",
                         "max |eig| = " + fixed(t_cl.rho, 9) + "; discrete controller order " +
                             std::to_string(t_cl.controller_order)});
         ctx.claims.add({"baseline_settled_in_window", "baseline, Sec. 4 conditions",
                         "disturbance-free settling time of the classical loop into 0.1 nm vs the start of the Fig. 7 "
                         "window (the window must not contain its step transient)",
                         "s", ts.t_steady, t_cl.settle_s, 0.0, "a time ordering: no tolerance", Comparison::AtMost,
-                        "invariant", "reproduced", tsum});
+                        "invariant", "holds", tsum});
         // The classical loop's error in the Fig. 7 window, checked against the same loop in
         // continuous time: |max|e_sd| − max|e_ct|| <= max|y_sd − y_ct| <= the sampling bound.
         // (Orderings against the other loops are not invariants — |1 − Q_c| exceeds 1 near the
@@ -224,7 +224,7 @@ int main(int argc, char** argv) {
                         "nm", t_cl.err_ct * 1e9, t_cl.err * 1e9, t_cl.agree_tol * 1e9,
                         "first-order sampling effect as in gen_fig7 (bounds max|y_sd - y_ct|, hence the difference of "
                         "the two maxima): 2 max_k|y[k+1]-y[k]| of the continuous run",
-                        Comparison::Within, "invariant", "reproduced",
+                        Comparison::Within, "invariant", "holds",
                         tsum + "; classical minus loop-shaping (b): " + fixed((t_cl.err - t_lsb.err) * 1e9, 3) +
                             " nm, classical minus no DOB: " + fixed((t_cl.err - t_nod.err) * 1e9, 3) + " nm"});
         ctx.claims.add({"baseline_sd_vs_ct", "baseline, Sec. 4 conditions",
@@ -232,7 +232,7 @@ int main(int argc, char** argv) {
                         t_cl.agree * 1e9, t_cl.agree_tol * 1e9,
                         "first-order sampling effect as in gen_fig7: half a sample of lag times the sensitivity peak "
                         "(<= 2) = 2 max_k|y[k+1]-y[k]| of the continuous run",
-                        Comparison::Within, "invariant", "reproduced",
+                        Comparison::Within, "invariant", "holds",
                         "agreement " + sig(t_cl.agree * 1e9, 3) + " nm vs bound " + sig(t_cl.agree_tol * 1e9, 3) + " nm"});
     });
 }

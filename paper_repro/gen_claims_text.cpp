@@ -141,11 +141,11 @@ int main(int argc, char** argv) {
                             100.0 * std::numeric_limits<double>::epsilon() * c.pole_spread,
                             "frequency responses of a stiff, lightly damped realization: 100 eps x the larger of the pole-magnitude spread and the largest 1/damping of G_s (" +
                                 sig(c.pole_spread, 3) + ")",
-                            Comparison::AtMost, "invariant", "reproduced", "max relative error " + sig(c.factorization, 3)});
+                            Comparison::AtMost, "invariant", "holds", "max relative error " + sig(c.factorization, 3)});
             ctx.claims.add({"text_ncf_coinner" + sfx, "Sec. 2.1 and App. A (\"[M N] is a co-inner function\") (invariant)",
                             "max over 1800 frequencies of | |[N M](jw)| - 1 |, " + ch, "", 0.0, c.coinner, 1e-9,
                             "normalization holds to the accuracy of the CARE solution Z (relative residual ~1e-16) times its conditioning; 1e-9 leaves margin",
-                            Comparison::AtMost, "invariant", "reproduced", "max deviation " + sig(c.coinner, 3)});
+                            Comparison::AtMost, "invariant", "holds", "max deviation " + sig(c.coinner, 3)});
             ctx.claims.add({"text_prop1_sufficiency" + sfx, "Sec. 2.1, Proposition 1 and Eq. (3)",
                             "largest closed-loop real part over constant coprime-factor perturbations with |[dM dN]| = 0.99/gamma (72 directions), G_s with K_inf, " + ch,
                             "rad/s", 0.0, c.worst_abscissa, 0.0, "strict stability: no tolerance", Comparison::AtMost, "paper",

@@ -94,7 +94,9 @@ int main(int argc, char** argv) {
                     bd, ld_dc, bx, slope_x, bd_ach, bx_ach);
 
         const std::string why = " Bandwidth = 0 dB crossover of |L| (lowest crossing from above) of the target loop shape, "
-                                "the shaped plant channel of Eq. (12).";
+                                "the shaped plant channel of Eq. (12). Why: the printed weights place the crossover there; no other usual "
+                                "definition of bandwidth reaches the printed value either (forensics_bandwidth_defs_dob, "
+                                "forensics_bandwidth_defs_x).";
         ctx.claims.add({"ld_bandwidth_hz", "Sec. 3, Fig. 4(a)", "bandwidth of L_DOB = W_DOB2 G_x W_DOB1 (0 dB crossover of |L_DOB|)",
                         "Hz", 50.0, bd, 5.0, "'50Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
                         Comparison::Within, "paper", "not reproduced",
@@ -131,7 +133,7 @@ int main(int argc, char** argv) {
                         "singular values of block-diagonal G_s equal the sorted channel magnitudes (max rel. diff)", "",
                         0.0, blk, 1e-7,
                         "W_x1 has poles 8 decades apart: relative rounding ~ eps x 1e8 ~ 2e-8; five times that",
-                        Comparison::Within, "invariant", "reproduced",
+                        Comparison::Within, "invariant", "holds",
                         "Fig. 4(b) plots the per-channel K_DOB, K_x (each at 1.1 gamma_min of its channel, as used for Q "
                         "and Fig. 8); the joint design of Eq. (14) (one gamma for G_s) differs by up to " +
                             f(blk_k, 3) + " relative"});

@@ -214,21 +214,31 @@ int main(int argc, char** argv) {
         // --- ledger ---
         ctx.claims.add({"q_dc_gain_db", "Sec. 3, Fig. 5", "DC gain of Q = -K_DOB G_x/(1 - K_DOB G_x), 20 log10|Q(0)|", "dB",
                         0.0, qa.dc_gain_db, 0.5, "printed as '0dB': half a unit of the last printed digit",
-                        Comparison::Within, "paper", "not reproduced", "|Q(0)| = " + f(std::pow(10.0, qa.dc_gain_db / 20.0), 8)});
+                        Comparison::Within, "paper", "not reproduced", "|Q(0)| = " + f(std::pow(10.0, qa.dc_gain_db / 20.0), 8) +
+                            ". Why: with the printed weights K_DOB has no integral action, so L = K_DOB G_x has a finite, "
+                            "negative DC gain and |Q(0)| = |L(0)|/(1 + |L(0)|) < 1; the printed Eq. (15) (Q(0) = 1) needs "
+                            "a far larger |L(0)| (forensics_q_dc_printed); one gamma for G_s does not explain it "
+                            "(forensics_q_dc_joint_gamma)"});
         ctx.claims.add({"q_cutoff_hz", "Sec. 3, Fig. 5",
                         "cut-off of Q defined as the -3 dB point: lowest f with |Q(j2 pi f)| = |Q(0)|/sqrt(2)", "Hz", 50.0,
                         qa.cutoff_hz, 5.0, "'50Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
                         Comparison::Within, "paper", "not reproduced",
                         "-3 dB point at " + f(qa.cutoff_hz, 4) + " Hz (" + f(100.0 * (qa.cutoff_hz - 50.0) / 50.0, 3) +
                             " % from 50 Hz); the printed Eq. (15) itself has its -3 dB point at " +
-                            f(printed_cutoff_hz, 4) + " Hz"});
+                            f(printed_cutoff_hz, 4) +
+                            " Hz. Why: our Q is Eq. (10) of the K_DOB designed from the printed weights; that K_DOB does "
+                            "not give the printed Eq. (15) (q_coefficients), and no tested hypothesis explains the "
+                            "difference (forensics_q_dc_printed)"});
         ctx.claims.add({"q_order", "Sec. 3, Eq. (15)",
                         "order of Q after balanced truncation of states with Hankel sigma_i <= 1e-3 sigma_1", "", 4.0,
                         static_cast<double>(qa.reduced.order), 0.0, "an integer: exact", Comparison::Within, "paper",
                         "not reproduced",
                         "Eq. (10) realized with " + std::to_string(qa.Q.nx()) + " states; exact minimal realization (staircase, then HSV <= 1e-8 sigma_1): " +
                             std::to_string(qa.minimal.order) + " states; HSV = [" + hsv_text + "]; truncation bound 2*tail = " +
-                            f(qa.reduced.error_bound, 3)});
+                            f(qa.reduced.error_bound, 3) +
+                            ". Why: Eq. (10) gives Q the states of K_DOB G_x (K_DOB has the order of the shaped DOB "
+                            "channel); the Hankel singular values do not fall below 1e-3 sigma_1 before the listed order, "
+                            "so a 4th-order Q implies a reduction the paper does not state"});
         ctx.claims.add({"q_relative_degree", "Sec. 3, Eq. (15)", "relative degree of Q (first nonzero Markov parameter)", "",
                         3.0, static_cast<double>(qa.relative_degree), 0.0, "an integer: exact", Comparison::Within, "paper",
                         "reproduced",
@@ -242,13 +252,15 @@ int main(int argc, char** argv) {
                         "the normalization already is the printed precision (two significant digits), so the bound is 1",
                         Comparison::AtMost, "paper", "not reproduced",
                         coef_note + ". Poles ours: " + roots_text(qa.poles_reduced) + "; printed: " + roots_text(pp) +
-                            ". Zeros ours: " + roots_text(qa.zeros_reduced) + "; printed: " + roots_text(zp)});
+                            ". Zeros ours: " + roots_text(qa.zeros_reduced) + "; printed: " + roots_text(zp) +
+                            ". Why: the DC gain differs (q_dc_gain_db; forensics_q_dc_printed), so every coefficient "
+                            "of the normalized filter moves"});
         ctx.claims.add({"prop2_identity", "Proposition 2, App. A",
                         "|| [-QG^-1,-Q;1-Q,(1-Q)G] ||_inf vs || [K;1](1-GK)^-1 M^-1 ||_inf: relative difference", "", 0.0,
                         p2.rel_diff, 1e-8,
                         "each H-inf norm to 1e-10 relative; the Q-side realization multiplies by den(A) "
                         "(~||A||^2 eps ~ 1e-10 after balancing): 1e-8 leaves a factor ~50",
-                        Comparison::Within, "invariant", "reproduced",
+                        Comparison::Within, "invariant", "holds",
                         "two-block " + f(p2.two_block_hinf, 10) + ", four-block " + f(p2.four_block_hinf, 10) +
                             "; pointwise sigma_max max rel. diff on 1200 points " + f(p2.grid_max_rel_diff, 3) +
                             "; route: " + p2.route});
@@ -261,8 +273,8 @@ int main(int argc, char** argv) {
             ", x 1/(2 zeta) for evaluating the resonant plant near 510.5 rad/s";
         ctx.claims.add({"q_eq9_eq10_agree", "Eqs. (9), (10)",
                         "max over the grid of |Q_Eq9 - Q_Eq10|/|Q_Eq10|, Eq. (9) from the normalized LCF of G_x", "", 0.0,
-                        err9, tol89, reason89, Comparison::Within, "invariant", "reproduced", ""});
+                        err9, tol89, reason89, Comparison::Within, "invariant", "holds", ""});
         ctx.claims.add({"q_eq8_roundtrip", "Eq. (8)", "max over the grid of |K_DOB(Q) - K_DOB|/|K_DOB|", "", 0.0, err8,
-                        tol89, reason89, Comparison::Within, "invariant", "reproduced", ""});
+                        tol89, reason89, Comparison::Within, "invariant", "holds", ""});
     });
 }

@@ -84,8 +84,8 @@ int main(int argc, char** argv) {
 
         ctx.claims.add({"disturbance_max_nm", "Sec. 4, Fig. 6", "max |d| of the output disturbance over 10 s (an input)",
                         "nm", 50.0, peak * 1e9, 50.0 * 8 * std::numeric_limits<double>::epsilon(),
-                        "one multiplication by the computed scale: a few ulps of 50 nm", Comparison::Within, "paper",
-                        "reproduced",
+                        "one multiplication by the computed scale: a few ulps of 50 nm", Comparison::Within, "input",
+                        "input as printed",
                         "an input, not a result: the generator scales its realization to this peak. Spectrum unknown in "
                         "the paper; corner f_c = " +
                             f(fc, 4) + " Hz calibrated on the no-DOB 13 nm (see track_err_nodob_nm)"});

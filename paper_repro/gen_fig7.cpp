@@ -145,40 +145,42 @@ int main(int argc, char** argv) {
         const double Ts = sampled_loop(LoopCase::Classical).sample_time();
         ctx.claims.add({"sample_rate_hz", "Sec. 4", "sample rate of the discrete controllers and the ZOH plant (an input)",
                         "Hz", kSampleRateHz, 1.0 / Ts, kSampleRateHz * 4 * std::numeric_limits<double>::epsilon(),
-                        "1/(1/40000) in floating point: a few ulps", Comparison::Within, "paper", "reproduced",
+                        "1/(1/40000) in floating point: a few ulps", Comparison::Within, "input", "input as printed",
                         "an input: Ts = 1/40 kHz for c2d of the plant (ZOH) and the controllers (residualize, Tustin)"});
         const std::string window = "max|y - r| for t >= " + f(t_ss, 4) +
                                    " s (after the disturbance-free step error stays below 0.1 nm), 10 s run, 40 kHz";
         ctx.claims.add({"track_err_nodob_nm", "Sec. 4, Fig. 7", "steady-state tracking error without DOB", "nm",
                         kNoDobClaim * 1e9, err[0] * 1e9, 0.5, "13 nm printed to the nanometre: half a unit",
-                        Comparison::Within, "paper", "reproduced",
+                        Comparison::Within, "calibrated", "calibrated",
                         "CALIBRATED, not a test: the disturbance spectrum is not given, so its corner f_c = " + f(fc, 4) +
                             " Hz was chosen (bisection) so that this error equals 13 nm; " + window +
                             ". Continuous-time loop on the same disturbance: " + f(err_ct[0] * 1e9) + " nm"});
-        const bool dob_ok_b = err[2] <= kDobClaim, dob_ok_a = err[1] <= kDobClaim;
         ctx.claims.add({"track_err_dob_nm", "Sec. 4, Fig. 7", "steady-state tracking error with DOB, reading (b) of Fig. 3",
                         "nm", kDobClaim * 1e9, err[2] * 1e9, 0.0, "a strict bound stated in the text (less than 1 nm)",
-                        Comparison::AtMost, "paper", dob_ok_b ? "reproduced" : "not reproduced",
+                        Comparison::AtMost, "paper", "not reproduced",
                         "the test: same disturbance as the calibrated no-DOB row; classical DOB (Fig. 1(b) structure) " +
                             f(err[2] * 1e9) + " nm, " + window + ". Continuous loop " + f(err_ct[2] * 1e9) +
-                            " nm; reading (a) " + f(err[1] * 1e9) + " nm"});
+                            " nm; reading (a) " + f(err[1] * 1e9) +
+                            " nm. Why: the Q of the printed weights has |Q(0)| < 1 (q_dc_gain_db: no integral action, "
+                            "forensics_q_dc_printed), so the DOB removes only part of the low-frequency disturbance"});
         ctx.claims.add({"track_err_dob_inner_nm", "Sec. 4, Fig. 7",
                         "steady-state tracking error with DOB, reading (a) of Fig. 3 (inner loop)", "nm", kDobClaim * 1e9,
                         err[1] * 1e9, 0.0, "a strict bound stated in the text (less than 1 nm)", Comparison::AtMost, "paper",
-                        dob_ok_a ? "reproduced" : "not reproduced",
+                        "not reproduced",
                         "reading (a): " + f(err[1] * 1e9) + " nm on the calibrated disturbance; continuous loop " +
-                            f(err_ct[1] * 1e9) + " nm"});
+                            f(err_ct[1] * 1e9) +
+                            " nm. Why: as track_err_dob_nm, |Q(0)| < 1 (forensics_q_dc_printed)"});
         for (std::size_t i = 0; i < cases.size(); ++i) {
             ctx.claims.add({"sd_loop_stable_" + to_string(cases[i]), "Sec. 4",
                             "max |eig| of the 40 kHz closed loop (ZOH plant, residualized+Tustin controller)", "", 1.0,
-                            rho[i], 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "reproduced",
+                            rho[i], 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "holds",
                             "max |eig| = " + f(rho[i], 9)});
             ctx.claims.add({"sd_vs_ct_" + to_string(cases[i]), "Sec. 4",
                             "max |y_sampled - y_continuous| over the 10 s run (same r, d held per sample)", "nm", 0.0,
                             agree[i] * 1e9, agree_tol[i] * 1e9,
                             "first-order sampling effect: half a sample of lag times the sensitivity peak (<= 2, the 6 dB "
                             "spec of Sec. 4) = 2 max_k|y[k+1]-y[k]| of the continuous run",
-                            Comparison::Within, "invariant", "reproduced",
+                            Comparison::Within, "invariant", "holds",
                             "agreement " + g(agree[i] * 1e9) + " nm vs bound " + g(agree_tol[i] * 1e9) + " nm"});
         }
     });

@@ -97,11 +97,16 @@ int main(int argc, char** argv) {
                         "peak of the output sensitivity |S| with DOB, reading (a) of Fig. 3 (inner loop, u = K_x(y-r) + K_DOB y)",
                         "dB", 4.0, pa.db, 0.5, about, Comparison::Within, "paper", "not reproduced",
                         "(a) " + f(pa.db, 4) + " dB at " + f(pa.hz, 4) + " Hz; (b) classical " + f(pb.db, 4) +
-                            " dB at " + f(pb.hz, 4) + " Hz; without DOB " + f(p0.db, 4) + " dB at " + f(p0.hz, 4) + " Hz"});
+                            " dB at " + f(pb.hz, 4) + " Hz; without DOB " + f(p0.db, 4) + " dB at " + f(p0.hz, 4) +
+                            " Hz. Why: no tested hypothesis gives about 4 dB: K_x alone peaks at " + f(p0.db, 3) +
+                            " dB and the DOB of the printed weights adds " + f(pa.db - p0.db, 3) + " dB (a), " +
+                            f(pb.db - p0.db, 3) + " dB (b)"});
         ctx.claims.add({"s_peak_db_classical", "Sec. 4, Fig. 8",
                         "peak of |S| with DOB, reading (b) of Fig. 3 (classical DOB, u = (1-Q)^-1(u_x - Q G^-1 y))", "dB",
                         4.0, pb.db, 0.5, about, Comparison::Within, "paper", "not reproduced",
-                        "(b) " + f(pb.db, 4) + " dB at " + f(pb.hz, 4) + " Hz"});
+                        "(b) " + f(pb.db, 4) + " dB at " + f(pb.hz, 4) + " Hz; without DOB " + f(p0.db, 4) +
+                            " dB. Why: as s_peak_db: the DOB adds " + f(pb.db - p0.db, 3) + " dB to the peak of K_x alone; about 4 dB "
+                            "would need " + f(4.0 - p0.db, 3) + " dB; no tested hypothesis explains it"});
         ctx.claims.add({"s_peak_within_6db", "Sec. 4", "peak |S| with DOB (worse of readings (a), (b)) meets the 6 dB specification",
                         "dB", 6.0, std::max(pa.db, pb.db), 0.0, "a bound stated in the text, no rounding",
                         Comparison::AtMost, "paper", "reproduced", ""});

@@ -216,33 +216,43 @@ int main(int argc, char** argv) {
                         "mu_upper peak " + f(dob.sweep.peak_upper, 5) + " at " + f(dob.sweep.w_peak_upper, 2) +
                             " rad/s; reading (a): " + f(inner.sweep.peak_upper, 5) + "; without DOB: " +
                             f(nodob.sweep.peak_upper, 5) + "; parameters treated as complex (D only): " +
-                            f(dob.sweep.peak_upper_complex, 3)});
+                            f(dob.sweep.peak_upper_complex, 3) +
+                            ". Why: the loop with this DOB loses stability inside the box, confirmed without mu by "
+                            "closed-loop eigenvalues (rs_margin_bruteforce); without the DOB it does so earlier "
+                            "(rs_margin_bruteforce_nodob), so the DOB does not cause it: the printed weights do not "
+                            "give a loop robust to the stated variations"});
         ctx.claims.add({"mu_peak_lower", "Sec. 4, Fig. 9", "peak over frequency of the certified mu lower bound, with DOB, Fig. 3 reading (b)",
                         "", 1.0, dob.sweep.peak_lower, 0.0, strict, Comparison::AtMost, "paper", "not reproduced",
                         "mu_lower peak " + f(dob.sweep.peak_lower, 5) + " at " + f(dob.sweep.w_peak_lower, 2) +
-                            " rad/s; reading (a): " + f(inner.sweep.peak_lower, 5) + "; without DOB: " + f(nodob.sweep.peak_lower, 5)});
+                            " rad/s; reading (a): " + f(inner.sweep.peak_lower, 5) + "; without DOB: " + f(nodob.sweep.peak_lower, 5) +
+                            ". Why: as mu_peak_upper (a certified destabilizing parameter point inside the box; "
+                            "rs_margin_bruteforce_nodob)"});
         const std::string kreason = "mu < 1 (strict) is equivalent to k_max > 1; k bisected to machine precision";
         ctx.claims.add({"rs_margin_bruteforce", "Sec. 4, Fig. 9", "brute-force robust-stability margin k_max (box scale), with DOB, reading (b)",
                         "", 1.0, dob.ray.k_max, 0.0, kreason, Comparison::AtLeast, "paper", "not reproduced",
                         "k_max = " + f(dob.ray.k_max, 5) + " (1/k_max = " + f(1.0 / dob.ray.k_max, 5) + ") from " +
                             std::to_string(n_rays) + " rays, " + std::to_string(dob.ray.evaluations) +
                             " closed-loop eigenvalue problems: the loop stays stable for |d(wn)/wn| < " + f(100.0 * kWnVariation * dob.ray.k_max, 2) +
-                            " % and |d(zeta)/zeta| < " + f(100.0 * kZetaVariation * dob.ray.k_max, 2) + " %; reading (a): k_max = " + f(inner.ray.k_max, 5)});
+                            " % and |d(zeta)/zeta| < " + f(100.0 * kZetaVariation * dob.ray.k_max, 2) + " %; reading (a): k_max = " + f(inner.ray.k_max, 5) +
+                            ". Why: as mu_peak_upper; K_x alone is not robustly stable either (rs_margin_bruteforce_nodob)"});
         ctx.claims.add({"rs_margin_bruteforce_nodob", "Sec. 4, Fig. 9", "brute-force margin k_max without DOB (K_x alone); the paper states RS only with the DOB",
-                        "", 1.0, nodob.ray.k_max, 0.0, kreason, Comparison::AtLeast, "paper",
-                        "not reproduced", "k_max = " + f(nodob.ray.k_max, 5) + "; " + worst_text(nodob)});
+                        "", 1.0, nodob.ray.k_max, 0.0, kreason, Comparison::AtLeast, "forensics",
+                        "does not fit (not adopted)",
+                        "hypothesis: K_x alone is robustly stable over the box (then the DOB would be what breaks it): k_max = " +
+                            f(nodob.ray.k_max, 5) + " < 1; " + worst_text(nodob)});
         const double wtol = 1e-4;
         ctx.claims.add({"rs_worst_point", "Sec. 4, Fig. 9", "frequency of the imaginary-axis crossing at the brute-force worst point vs. the frequency of the mu lower-bound peak (with DOB, reading (b))",
                         "rad/s", dob.sweep.w_peak_lower, dob.crossing_w, wtol * dob.sweep.w_peak_lower,
                         "both searches refine by golden section to ~1e-6 relative; 100x margin (a different worst point would differ by far more)",
-                        Comparison::Within, "invariant", "reproduced", worst_text(dob)});
+                        Comparison::Within, "invariant", "holds", worst_text(dob)});
         // inverse multiplicative output uncertainty, complex and unstructured (the paper's wording)
         ctx.claims.add({"inv_mult_cover_peak", "Sec. 4", "peak of r(w)|S(jw)|: complex inverse multiplicative output uncertainty with the tightest pointwise weight covering the parameter box, with DOB, reading (b)",
                         "", 1.0, dob.inv_cover_peak, 0.0, "RS test of a complex unstructured Delta: strict bound 1", Comparison::AtMost, "paper",
                         "not reproduced",
                         "peak " + f(dob.inv_cover_peak, 3) + " (reading (a): " + f(inner.inv_cover_peak, 3) + ", without DOB: " +
                             f(nodob.inv_cover_peak, 3) + "); the complex cover of the real box is conservative: compare the real mu peak " +
-                            f(dob.sweep.peak_upper, 4)});
+                            f(dob.sweep.peak_upper, 4) +
+                            ". Why: the real mu already exceeds 1 (mu_peak_upper); passing this complex-cover test would imply robust stability of the box, so it cannot pass"});
         // invariants
         for (const LoopResult* L : {&dob, &inner, &nodob}) {
             const std::string sfx = L == &dob ? "" : (L == &inner ? "_inner" : "_nodob");
@@ -261,22 +271,22 @@ int main(int argc, char** argv) {
             }
             ctx.claims.add({"mu_upper_ge_lower" + sfx, "Fig. 9", "min over the grid of (upper - lower)/upper, " + L->name, "", 0.0,
                             worst_gap, 1e-9, "eigenvalues of 3x3 Hermitian/general matrices: relative error ~ 1e3 eps", Comparison::AtLeast,
-                            "invariant", "reproduced", "smallest relative gap " + g(worst_gap)});
+                            "invariant", "holds", "smallest relative gap " + g(worst_gap)});
             ctx.claims.add({"mu_lower_certified" + sfx, "Fig. 9", "max over the grid of sigma_min(I - M Delta)/(1 + |M||Delta|) for the lower-bound Delta, " + L->name,
                             "", 0.0, worst_cert, 1e-8, "Delta from a polished polynomial root or a refined real eigenvalue: relative residual ~ eps x conditioning of the eigenproblem",
-                            Comparison::AtMost, "invariant", "reproduced",
+                            Comparison::AtMost, "invariant", "holds",
                             "absolute sigma_min up to " + g(worst_cert_abs) + " where mu is tiny (|Delta| ~ 1e5)"});
             const double ik = 1.0 / L->ray.k_max;
             ctx.claims.add({"mu_bracket_upper" + sfx, "Fig. 9", "1/k_max (brute force) <= mu upper peak, " + L->name, "", L->sweep.peak_upper, ik,
                             1e-6 * ik, "k_max bisected to machine precision; eigenvalue sign decisions ~1e-9 relative", Comparison::AtMost,
-                            "invariant", "reproduced", "1/k_max = " + f(ik, 6) + ", upper peak " + f(L->sweep.peak_upper, 6)});
+                            "invariant", "holds", "1/k_max = " + f(ik, 6) + ", upper peak " + f(L->sweep.peak_upper, 6)});
             ctx.claims.add({"mu_bracket_lower" + sfx, "Fig. 9", "1/k_max (brute force) >= mu lower peak, " + L->name, "", L->sweep.peak_lower, ik,
                             1e-6 * ik, "k_max bisected to machine precision; eigenvalue sign decisions ~1e-9 relative", Comparison::AtLeast,
-                            "invariant", "reproduced", "1/k_max = " + f(ik, 6) + ", lower peak " + f(L->sweep.peak_lower, 6)});
+                            "invariant", "holds", "1/k_max = " + f(ik, 6) + ", lower peak " + f(L->sweep.peak_lower, 6)});
             ctx.claims.add({"lft_matches_direct_loop" + sfx, "Sec. 4", "max relative distance of closed-loop poles, LFT model vs. directly perturbed plant (9 parameter points), " + L->name,
                             "", 0.0, L->lft_mismatch, 1e-6,
                             "poles of a closed loop with time constants over 7 decades: eigenvalue error ~ eps x 1e7 x conditioning",
-                            Comparison::AtMost, "invariant", "reproduced", "mismatch " + g(L->lft_mismatch)});
+                            Comparison::AtMost, "invariant", "holds", "mismatch " + g(L->lft_mismatch)});
         }
     });
 }

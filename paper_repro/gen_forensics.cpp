@@ -244,7 +244,7 @@ int main(int argc, char** argv) {
         //! [forensics_rows]
         ctx.claims.add({"forensics_eps_rounding_range_x", src,
                         "largest eps_max of the feedback channel with W_x1 anywhere in its 2-digit rounding box (Monte Carlo and all vertices)",
-                        "", pe, x.hi, tol_eps, mc_reason, Comparison::AtLeast, "paper", "not reproduced",
+                        "", pe, x.hi, tol_eps, mc_reason, Comparison::AtLeast, "forensics", "does not fit (not adopted)",
                         "eps_x in [" + f(x.lo) + ", " + f(x.hi) + "] (Monte Carlo, " + std::to_string(x.mc.values.size()) +
                             " samples: [" + f(x.mc.lo) + ", " + f(x.mc.hi) + "]; " + std::to_string(x.vertices.vertices) +
                             " vertices: [" + f(x.vertices.lo) + ", " + f(x.vertices.hi) + "]; nominal " + f(x.mc.nominal) +
@@ -253,62 +253,62 @@ int main(int argc, char** argv) {
         //! [forensics_rows]
         ctx.claims.add({"forensics_eps_rounding_range_dob", src,
                         "smallest eps_max of the DOB channel with W_DOB1 anywhere in its rounding box (Monte Carlo and all vertices)", "",
-                        pe, dob.lo, tol_eps, mc_reason, Comparison::AtMost, "paper", "not reproduced",
+                        pe, dob.lo, tol_eps, mc_reason, Comparison::AtMost, "forensics", "does not fit (not adopted)",
                         "eps_dob in [" + f(dob.lo) + ", " + f(dob.hi) + "] (Monte Carlo [" + f(dob.mc.lo) + ", " +
                             f(dob.mc.hi) + "], vertices [" + f(dob.vertices.lo) + ", " + f(dob.vertices.hi) + "]; nominal " +
                             f(dob.mc.nominal) + "); 0.626 is " + inside(dob.lo, dob.hi) + "; most sensitive: " + top(dob, 0) +
                             ", then " + top(dob, 1)});
         ctx.claims.add({"forensics_eps_rounding_range_gs", src,
                         "largest eps_max(G_s) = min of the channels over the joint rounding box", "", pe,
-                        gs_hi, tol_eps, mc_reason, Comparison::AtLeast, "paper", "not reproduced",
+                        gs_hi, tol_eps, mc_reason, Comparison::AtLeast, "forensics", "does not fit (not adopted)",
                         "eps(G_s) in [" + f(gs_lo) + ", " + f(gs_hi) + "]; 0.626 is " + inside(gs_lo, gs_hi)});
         ctx.claims.add({"forensics_eps_vertex_max_x", src,
                         "largest eps_max of the feedback channel over all 2^8 vertices of the W_x1 rounding box", "", pe,
-                        x.vertices.hi, tol_eps, mc_reason, Comparison::AtLeast, "paper", "not reproduced",
+                        x.vertices.hi, tol_eps, mc_reason, Comparison::AtLeast, "forensics", "does not fit (not adopted)",
                         "vertices [" + f(x.vertices.lo) + ", " + f(x.vertices.hi) + "]; the directed corner (each "
                         "coefficient at its own raising end) gives " + f(x.corners.eps_up) +
                             ": the coefficients interact, so the vertices are enumerated"});
         ctx.claims.add({"forensics_eps_plant_rounding_x", "Sec. 3, Eq. (11) (forensics, ours)",
                         "largest eps_max of the feedback channel with k, wn (4 digits) or zeta (2 digits) at an end of its rounding interval",
-                        "", pe, plant_x_hi, tol_eps, mc_reason, Comparison::AtLeast, "paper", "not reproduced",
+                        "", pe, plant_x_hi, tol_eps, mc_reason, Comparison::AtLeast, "forensics", "does not fit (not adopted)",
                         "eps_x in [" + f(plant_x_lo, 6) + ", " + f(plant_x_hi, 6) + "] over the plant's printed precision"});
         ctx.claims.add({"forensics_gamma_eps_confusion", "Sec. 3 (forensics, ours)",
                         "the quantity nearest to 0.626 among gamma/eps confusions (1/eps, 1/(1.1 gamma_min), eps^2, Hankel norm)",
-                        "", pe, nearest->value, tol_eps, printed, Comparison::Within, "paper", "not reproduced",
+                        "", pe, nearest->value, tol_eps, printed, Comparison::Within, "forensics", "does not fit (not adopted)",
                         "nearest: " + nearest->what + " = " + f(nearest->value) + "; 1/0.626 = " + f(1.0 / pe) +
                             " vs gamma_min_x = " + f(gmin_x) + ", gamma_min_dob = " + f(gmin_d) +
                             ", 1.1 gamma_min: " + f(kGammaFactor * gmin_x) + ", " + f(kGammaFactor * gmin_d)});
         const std::string sign_reason =
             "Eq. (6) is even in (B, D): the CAREs see identical data; 1e-12 relative covers rounding in forming them";
         ctx.claims.add({"forensics_sign_invariance_x", "Eq. (6), step 4", "gamma_min of -G_s vs of G_s (feedback channel)",
-                        "", gmin_x, gmin_x_neg, 1e-12 * gmin_x, sign_reason, Comparison::Within, "invariant", "reproduced",
+                        "", gmin_x, gmin_x_neg, 1e-12 * gmin_x, sign_reason, Comparison::Within, "invariant", "holds",
                         "gamma_min(G_s) " + f(gmin_x, 9) + ", gamma_min(-G_s) " + f(gmin_x_neg, 9) +
                             ": the feedback sign cannot explain 0.626"});
         ctx.claims.add({"forensics_sign_invariance_dob", "Eq. (6), step 4", "gamma_min of -G_s vs of G_s (DOB channel)", "",
-                        gmin_d, gmin_d_neg, 1e-12 * gmin_d, sign_reason, Comparison::Within, "invariant", "reproduced",
+                        gmin_d, gmin_d_neg, 1e-12 * gmin_d, sign_reason, Comparison::Within, "invariant", "holds",
                         "gamma_min(G_s) " + f(gmin_d, 9) + ", gamma_min(-G_s) " + f(gmin_d_neg, 9)});
         ctx.claims.add({"forensics_eps_unweighted_plant", "Sec. 3 (forensics, ours)",
                         "eps_max of the unweighted plant G_x (hypothesis: margin computed before shaping)", "", pe, eps_gx,
-                        tol_eps, printed, Comparison::Within, "paper", "not reproduced", "eps_max(G_x) = " + f(eps_gx)});
+                        tol_eps, printed, Comparison::Within, "forensics", "does not fit (not adopted)", "eps_max(G_x) = " + f(eps_gx)});
         std::string hit_text;
         for (const auto& m : hits)
             hit_text += (hit_text.empty() ? "" : "; ") + coeff_name("W_x1", m.c) + " read as " + g(m.read_as) + " -> " + f(m.eps_max);
         ctx.claims.add({"forensics_misprint_x", "Sec. 3, Eq. (13) (forensics, hypothesis only)",
                         "eps_max of the feedback channel under the single-character misprint of W_x1 nearest to 0.626", "",
                         pe, nearest_mis ? nearest_mis->eps_max : std::nan(""), tol_eps, printed, Comparison::Within,
-                        "paper", "reproduced",
+                        "forensics", "hypothesis fits",
                         std::to_string(x.misprints.size()) + " misprints scanned, " + std::to_string(hits.size()) +
                             " land within 5e-4 of 0.626" + (hit_text.empty() ? "" : ": " + hit_text) +
                             ". Not adopted: the reproduction keeps the printed weights."});
         ctx.claims.add({"forensics_ldob_dc_gain_db20", "Sec. 3 (forensics, ours)",
                         "DC gain of L_DOB = G_x W_DOB1 as 20 log10 |L(0)|", "dB", 3.0, ldc_db20, 0.5,
-                        "3 dB printed as an integer: half a unit", Comparison::Within, "paper", "not reproduced",
+                        "3 dB printed as an integer: half a unit", Comparison::Within, "forensics", "does not fit (not adopted)",
                         "|L_DOB(0)| = " + f(ldc) + " = " + f(ldc_db20, 2) + " dB (20 log10), " + f(ldc_db10, 2) +
                             " dB (10 log10)"});
         ctx.claims.add({"forensics_ldob_dc_gain_db10", "Sec. 3 (forensics, hypothesis: power dB)",
                         "DC gain of L_DOB = G_x W_DOB1 as 10 log10 |L(0)| (power-ratio reading of '3 dB')", "dB", 3.0,
-                        ldc_db10, 0.5, "3 dB printed as an integer: half a unit", Comparison::Within, "paper",
-                        "reproduced",
+                        ldc_db10, 0.5, "3 dB printed as an integer: half a unit", Comparison::Within, "forensics",
+                        "hypothesis fits",
                         "a power-ratio dB would make the printed weight consistent with '3 dB'; the paper's other dB "
                         "values (Q 0 dB, S 4 dB) are amplitude dB"});
         // Bandwidth definitions (Fig. 4(a): "L_DOB ... 50Hz", "L_x ... 100Hz"). The ledger's
@@ -351,14 +351,14 @@ int main(int argc, char** argv) {
                                 " by the usual definition nearest to the printed value (target loop, negative-feedback S and T)",
                             "Hz", printed_hz, b[best].second, tol_hz,
                             "as ld/lx_bandwidth_hz: the printed value read to the nearest 10 Hz, half a unit",
-                            Comparison::Within, "paper", "not reproduced",
+                            Comparison::Within, "forensics", "does not fit (not adopted)",
                             "nearest: " + b[best].first + ". All: " + all + "."});
         }
 
         ctx.claims.add({"forensics_q_dc_printed", "Eq. (15) (forensics, ours)",
                         "|Q(0)| of our Q-filter vs the printed Eq. (15) (constant terms 3.1e11 / 3.1e11)", "",
                         q_printed_dc, q_ours_dc, q_dc_tol, "two 2-digit constants: ratio within [3.05/3.15, 3.15/3.05]",
-                        Comparison::Within, "paper", "not reproduced",
+                        Comparison::Within, "forensics", "does not fit (not adopted)",
                         "printed Q(0) = 1 within rounding needs |K_DOB(0) G_x(0)| >= " + f(l_needed, 1) +
                             "; ours has " + f(kdc, 3) + ", so |Q(0)| = " + f(q_ours_dc, 4)});
         // Hypothesis: K_DOB taken from the joint design of the block-diagonal G_s (Eq. 14 with
@@ -372,7 +372,7 @@ int main(int argc, char** argv) {
             ctx.claims.add({"forensics_q_dc_joint_gamma", "Sec. 3, Eq. (14) (forensics, hypothesis: one gamma for G_s)",
                             "DC gain of Q with K_DOB from the joint design of G_s (gamma = 1.1 gamma_min(G_s))", "dB", 0.0,
                             qj_dc_db, 0.5, "printed as '0dB': half a unit of the last printed digit", Comparison::Within,
-                            "paper", "not reproduced",
+                            "forensics", "does not fit (not adopted)",
                             "joint gamma " + f(pd.full.gamma, 4) + " vs the DOB channel's " + f(pd.dob.gamma, 4) +
                                 ": |Q(0)| = " + f(std::pow(10.0, qj_dc_db / 20.0), 4) + " against " + f(q_ours_dc, 4) +
                                 (std::abs(std::pow(10.0, qj_dc_db / 20.0) - 1.0) > std::abs(q_ours_dc - 1.0)
@@ -416,7 +416,7 @@ int main(int argc, char** argv) {
             const double shift = x40.eps_hankel - ex_c;
             ctx.claims.add({"forensics_eps_max_discrete_40k", "Sec. 3 and Sec. 4 (forensics, hypothesis: design at 40 kHz)",
                             "eps_max(G_s) of the ZOH-sampled shaped plant at 40 kHz (discrete normalized coprime factors, b_opt)",
-                            "", pe, gs40, tol_eps, printed, Comparison::Within, "paper", "not reproduced",
+                            "", pe, gs40, tol_eps, printed, Comparison::Within, "forensics", "does not fit (not adopted)",
                             "feedback channel " + f(x40.eps_hankel) + " (continuous " + f(ex_c) + ", shift " + f(shift, 5) +
                                 "), DOB channel " + f(dd[i40].eps_hankel) + " (continuous " + f(ed_c) + "); 0.626 needs " +
                                 f(pe - ex_c, 4) + " above the continuous value, sampling moves it " +
@@ -428,7 +428,7 @@ int main(int argc, char** argv) {
                             "max relative difference between the Hankel-norm, bilinear-map and (1 + rho(XZ))^-1/2 routes to the discrete eps_max (both channels, all rates)",
                             "", 0.0, worst_route, 1e-8,
                             "three routes through different Riccati and Stein solves: eps amplified by the conditioning, which grows with the rate (at 4 MHz the slowest closed-loop modes sit ~2e-6 from the unit circle: eps/2e-6 ~ 1e-10); 1e-8 leaves a factor ~60 over the largest observed",
-                            Comparison::AtMost, "invariant", "reproduced",
+                            Comparison::AtMost, "invariant", "holds",
                             "largest difference " + sig(worst_route, 3) + "; largest DARE residual " + sig(worst_res, 3) +
                                 "; largest normalization error of [N M] on the circle " + sig(worst_norm, 3)});
             const double d40 = std::abs(x40.eps_hankel - ex_c), dlast = std::abs(dx.back().eps_hankel - ex_c);
@@ -437,7 +437,7 @@ int main(int argc, char** argv) {
                             "|eps_d - eps_c| of the feedback channel at 4 MHz: must approach the continuous value at first order in Ts",
                             "", 0.0, dlast, 2.0 * predicted,
                             "ZOH error is first order in Ts: the 40 kHz deviation scaled by the rate ratio (100x), with a factor 2 for the higher-order terms",
-                            Comparison::Within, "invariant", "reproduced",
+                            Comparison::Within, "invariant", "holds",
                             "deviation " + sig(d40, 3) + " at 40 kHz, " + sig(dlast, 3) + " at 4 MHz (first-order prediction " +
                                 sig(predicted, 3) + ")"});
         }

@@ -91,22 +91,26 @@ int main(int argc, char** argv) {
                         "eps_max(G_s) = min over the two channels = " + f(full.eps_max) + " (" +
                             signed_pct(100.0 * (full.eps_max - pe) / pe) +
                             " % from 0.626), set by the feedback channel; the DOB channel alone gives " +
-                            f(dob.eps_max) + ". Computed from the weights exactly as printed."});
+                            f(dob.eps_max) + ". Computed from the weights exactly as printed. Why: tested and not adopted: the rounding "
+                            "envelope of the printed coefficients (forensics_eps_rounding_range_gs), a design at 40 kHz "
+                            "(forensics_eps_max_discrete_40k), gamma/eps confusions (forensics_gamma_eps_confusion); one "
+                            "misprint of W_x1 would fit (forensics_misprint_x)."});
         // For block-diagonal G_s, eps_max(G_s) = min of the channels: the printed 0.626 says
         // every channel has eps_max >= 0.626 (and gamma_min <= 1/0.626).
         const std::string implied = "implied by the printed 0.626 for block-diagonal G_s (eps_max(G_s) = min of channels)";
         ctx.claims.add({"eps_max_dob", "Sec. 3, Eq. (5)", "eps_max of the DOB channel W_DOB2 G_x W_DOB1", "", pe,
                         dob.eps_max, 5e-4, implied + "; half a unit of the printed last digit", Comparison::AtLeast,
-                        "paper", "reproduced", "DOB channel: " + f(dob.eps_max) + " >= 0.626"});
+                        "forensics", "hypothesis fits", "hypothesis: the printed 0.626 is met by the DOB channel on its own (the K_DOB design): " + f(dob.eps_max) +
+                            " >= 0.626; G_s as printed is set by the feedback channel (eps_max)"});
         ctx.claims.add({"eps_max_x", "Sec. 3, Eq. (5)", "eps_max of the feedback channel W_x2 G_x W_x1", "", pe, x.eps_max,
-                        5e-4, implied + "; half a unit of the printed last digit", Comparison::AtLeast, "paper",
-                        "not reproduced", "feedback channel: " + f(x.eps_max) + " < 0.626"});
+                        5e-4, implied + "; half a unit of the printed last digit", Comparison::AtLeast, "forensics",
+                        "does not fit (not adopted)", "hypothesis: the feedback channel on its own reaches 0.626: " + f(x.eps_max) + " < 0.626"});
         ctx.claims.add({"gamma_min_dob", "Sec. 3, Eq. (5)", "gamma_min = 1/eps_max of the DOB channel", "", 1.0 / pe,
                         dob.gamma_min, 5e-4 / (pe * pe), implied + "; the eps tolerance mapped through 1/eps",
-                        Comparison::AtMost, "paper", "reproduced", "DOB channel gamma_min = " + f(dob.gamma_min)});
+                        Comparison::AtMost, "forensics", "hypothesis fits", "as eps_max_dob, through gamma_min = 1/eps_max: DOB channel gamma_min = " + f(dob.gamma_min)});
         ctx.claims.add({"gamma_min_x", "Sec. 3, Eq. (5)", "gamma_min = 1/eps_max of the feedback channel", "", 1.0 / pe,
                         x.gamma_min, 5e-4 / (pe * pe), implied + "; the eps tolerance mapped through 1/eps",
-                        Comparison::AtMost, "paper", "not reproduced", "feedback channel gamma_min = " + f(x.gamma_min)});
+                        Comparison::AtMost, "forensics", "does not fit (not adopted)", "as eps_max_x, through gamma_min = 1/eps_max: feedback channel gamma_min = " + f(x.gamma_min)});
         ctx.claims.add({"eps_max_above_quarter", "Sec. 3", "eps_max of G_s exceeds 0.25 (suitable for sub-optimal design)",
                         "", 0.25, full.eps_max, 0.0, "a bound stated in the text, no rounding", Comparison::AtLeast,
                         "paper", "reproduced", "eps_max(G_s) = " + f(full.eps_max)});
@@ -115,20 +119,20 @@ int main(int argc, char** argv) {
         for (auto [id, c] : {std::pair{"achieved_norm_dob", dob}, std::pair{"achieved_norm_x", x}})
             ctx.claims.add({id, "Eq. (4), step 4", "||[K;I](I-G_s K)^-1 M^-1||_inf <= gamma (K = K_inf, gamma = 1.1 gamma_min)",
                             "", c.gamma, c.norm_eq4, 1e-8 * c.gamma, hinf_tol, Comparison::AtMost, "invariant",
-                            "reproduced",
+                            "holds",
                             "achieved " + f(c.norm_eq4, 6) + " vs gamma " + f(c.gamma, 6)});
         for (auto [id, c] : {std::pair{"eps_routes_agree_dob", dob}, std::pair{"eps_routes_agree_x", x}})
             ctx.claims.add({id, "Eq. (5)", "eps_max by (1+rho(XZ))^-1/2 vs by the Hankel norm of [N M]", "", c.eps_max,
                             c.eps_hankel, 1e-7,
                             "Gramians of factors with time constants over 8 decades: relative error ~ eps * 1e8 ~ 2e-8; five times that",
-                            Comparison::Within, "invariant", "reproduced", ""});
+                            Comparison::Within, "invariant", "holds", ""});
         for (auto [id, c] : {std::pair{"four_block_equals_eq4_dob", dob}, std::pair{"four_block_equals_eq4_x", x}})
             ctx.claims.add({id, "Eq. (4), App. A", "||Eq. (4)||_inf equals the four-block norm ([M N] co-inner)", "",
                             c.norm_eq4, c.norm_4block, 1e-8 * c.norm_eq4, hinf_tol, Comparison::Within, "invariant",
-                            "reproduced", ""});
+                            "holds", ""});
         for (auto [id, c] : {std::pair{"closed_loop_stable_dob", dob}, std::pair{"closed_loop_stable_x", x}})
             ctx.claims.add({id, "Eq. (14)", "max Re of the nominal closed-loop poles (G_s with K_inf, u = K y)", "rad/s",
                             0.0, c.cl_abscissa, 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant",
-                            "reproduced", ""});
+                            "holds", ""});
     });
 }

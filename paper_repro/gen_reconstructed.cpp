@@ -182,37 +182,37 @@ int main(int argc, char** argv) {
         const auto note = [&](double ours_printed, int d) { return "as-printed design: " + f(ours_printed, d); };
         ctx.claims.add({"recon_eps_max", src + "; Sec. 3", "eps_max(G_s) of the reconstructed weights", "", kPaperEpsMax,
                         rec.eps, 5e-4, "0.626 printed to three decimals: half a unit of the last digit",
-                        Comparison::AtLeast, "paper", "reproduced",
+                        Comparison::AtLeast, "reconstructed", "met",
                         "DOB channel " + f(r.dob.margin.eps_max) + ", feedback channel " + f(r.x.margin.eps_max) + "; " +
                             note(asp.eps, 4)});
         ctx.claims.add({"recon_ldob_dc_db", src + "; Sec. 3", "DC gain of L_DOB (20 log10)", "dB", 3.0, rec.ldob_dc_db, 0.5,
-                        "3 dB printed as an integer: half a unit", Comparison::Within, "paper", "reproduced",
+                        "3 dB printed as an integer: half a unit", Comparison::Within, "reconstructed", "met",
                         "imposed by the weight family; " + note(asp.ldob_dc_db, 2) + " dB"});
         ctx.claims.add({"recon_ldob_bandwidth_hz", src + "; Sec. 3", "-3 dB bandwidth of L_DOB", "Hz", 50.0,
-                        r.ldob_cutoff_hz, 5.0, "'50Hz' read to the tens digit: half a unit", Comparison::Within, "paper",
-                        "not reproduced", "the search targets the Q cut-off, not this bandwidth"});
+                        r.ldob_cutoff_hz, 5.0, "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed",
+                        "not met", "the search targets the Q cut-off, not this bandwidth"});
         ctx.claims.add({"recon_lx_crossover_hz", src + "; Sec. 3", "0 dB crossover of L_x", "Hz", 100.0, r.lx_crossover_hz,
-                        5.0, "'100Hz' read to two significant digits: half a unit", Comparison::Within, "paper",
-                        "reproduced", "imposed by the weight family (gain set at 100 Hz)"});
+                        5.0, "'100Hz' read to two significant digits: half a unit", Comparison::Within, "reconstructed",
+                        "met", "imposed by the weight family (gain set at 100 Hz)"});
         ctx.claims.add({"recon_q_dc_db", src + "; Fig. 5", "DC gain of the Q-filter", "dB", 0.0, rec.q_dc_db, 0.5,
-                        "'0dB' printed as an integer: half a unit", Comparison::Within, "paper", "not reproduced",
+                        "'0dB' printed as an integer: half a unit", Comparison::Within, "reconstructed", "not met",
                         note(asp.q_dc_db, 2) + " dB. With Q = -L/(1-L) and L(0) = K_DOB G_x(0) real and negative "
                         "(stabilizing), |Q(0)| = |L(0)|/(1+|L(0)|) < 1: 0 dB needs |L(0)| >> 1, i.e. integral action, "
                         "which a DC gain of 3 dB for L_DOB excludes"});
         ctx.claims.add({"recon_q_cutoff_hz", src + "; Fig. 5", "-3 dB cut-off of the Q-filter", "Hz", 50.0, rec.q_cut, 5.0,
-                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "paper", "reproduced",
+                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed", "met",
                         note(asp.q_cut, 1) + " Hz"});
         for (auto [id, v, va, rd] : {std::tuple{"recon_s_peak_db_a", rec.s_a, asp.s_a, "(a) inner loop"},
                                      std::tuple{"recon_s_peak_db_b", rec.s_b, asp.s_b, "(b) classical"}})
             ctx.claims.add({id, src + "; Fig. 8", std::string("peak of the output sensitivity, Fig. 3 reading ") + rd, "dB",
-                            4.0, v, 0.5, "'about 4dB' read as an integer: half a unit", Comparison::Within, "paper",
-                            "not reproduced", note(va, 2) + " dB"});
+                            4.0, v, 0.5, "'about 4dB' read as an integer: half a unit", Comparison::Within, "reconstructed",
+                            "not met", note(va, 2) + " dB"});
         for (auto [id, v, va, rd] : {std::tuple{"recon_rs_box_a", rec.box_a, asp.box_a, "(a) inner loop"},
                                      std::tuple{"recon_rs_box_b", rec.box_b, asp.box_b, "(b) classical"}})
             ctx.claims.add({id, src + "; Fig. 9",
                             std::string("max Re of the closed-loop poles over an 11x11 grid of wn +-15 %, zeta +-5 %, reading ") + rd,
                             "rad/s", 0.0, v, 0.0, "strict stability: no tolerance (a grid check, not mu)",
-                            Comparison::AtMost, "paper", "reproduced",
+                            Comparison::AtMost, "reconstructed", "met",
                             note(va, 4) + " rad/s (" + (va > 0.0 ? "unstable" : "stable") + " somewhere on the grid)"});
 
         // ------------------------------------------------------------ Fig. 7 conditions (40 kHz)
@@ -313,8 +313,8 @@ int main(int argc, char** argv) {
         const std::string strict_nm = "a strict bound stated in the text (less than 1 nm)";
         ctx.claims.add({"recon_tracking_error", src + "; Sec. 4, Fig. 7",
                         "steady-state tracking error with the reconstructed DOB, reading (b) of Fig. 3", "nm",
-                        kDobClaim * 1e9, e_rec_b * 1e9, 0.0, strict_nm, Comparison::AtMost, "paper",
-                        "not reproduced",
+                        kDobClaim * 1e9, e_rec_b * 1e9, 0.0, strict_nm, Comparison::AtMost, "reconstructed",
+                        "not met",
                         "reconstructed: (b) " + f(e_rec_b * 1e9) + " nm, (a) " + f(e_rec_a * 1e9) + " nm, without DOB " +
                             f(e_rec_0 * 1e9) + " nm; as printed: (b) " + f(e_asp_b * 1e9) + " nm, without DOB " +
                             f(e_asp_0 * 1e9) + " nm; " + window + "; max |eig| of the reconstructed 40 kHz loops " +
@@ -323,21 +323,21 @@ int main(int argc, char** argv) {
         const std::string strict_mu = "the paper states a strict bound (SSV below 1), no rounding involved";
         ctx.claims.add({"recon_mu_peak_upper", src + "; Sec. 4, Fig. 9",
                         "peak of the mixed mu upper bound, reconstructed design, reading (b)", "", 1.0,
-                        mu_rec.sweep.peak_upper, 0.0, strict_mu, Comparison::AtMost, "paper",
-                        "reproduced",
+                        mu_rec.sweep.peak_upper, 0.0, strict_mu, Comparison::AtMost, "reconstructed",
+                        "met",
                         "reconstructed " + f(mu_rec.sweep.peak_upper, 5) + " at " + f(mu_rec.sweep.w_peak_upper, 2) +
                             " rad/s (reading (a): " + f(mu_rec_a.sweep.peak_upper, 5) + "); as printed " +
                             f(mu_asp.sweep.peak_upper, 5) + "; " + std::to_string(mu_rec.sweep.w.size()) + " frequencies"});
         ctx.claims.add({"recon_mu_peak_lower", src + "; Sec. 4, Fig. 9",
                         "peak of the certified mu lower bound, reconstructed design, reading (b)", "", 1.0,
-                        mu_rec.sweep.peak_lower, 0.0, strict_mu, Comparison::AtMost, "paper",
-                        "reproduced",
+                        mu_rec.sweep.peak_lower, 0.0, strict_mu, Comparison::AtMost, "reconstructed",
+                        "met",
                         "reconstructed " + f(mu_rec.sweep.peak_lower, 5) + " (reading (a): " + f(mu_rec_a.sweep.peak_lower, 5) +
                             "); as printed " + f(mu_asp.sweep.peak_lower, 5)});
         ctx.claims.add({"recon_rs_margin", src + "; Sec. 4, Fig. 9",
                         "brute-force robust-stability margin k_max (box scale), reconstructed design, reading (b)", "", 1.0,
                         mu_rec.ray.k_max, 0.0, "mu < 1 (strict) is equivalent to k_max > 1; k bisected to machine precision",
-                        Comparison::AtLeast, "paper", "reproduced",
+                        Comparison::AtLeast, "reconstructed", "met",
                         "k_max = " + f(mu_rec.ray.k_max, 5) + ": stable for |d(wn)/wn| < " +
                             f(100.0 * kWnVariation * mu_rec.ray.k_max, 2) + " % and |d(zeta)/zeta| < " +
                             f(100.0 * kZetaVariation * mu_rec.ray.k_max, 2) + " % (reading (a): " + f(mu_rec_a.ray.k_max, 5) +
@@ -352,7 +352,7 @@ int main(int argc, char** argv) {
                             std::string("relative distance of 1/k_max (brute force) outside [mu lower peak, mu upper peak], ") + nm,
                             "", 0.0, outside, 1e-6,
                             "k_max bisected to machine precision; eigenvalue sign decisions ~1e-9 relative (as the Fig. 9 brackets)",
-                            Comparison::AtMost, "invariant", "reproduced",
+                            Comparison::AtMost, "invariant", "holds",
                             "1/k_max = " + f(ik, 6) + " in [" + f(lo, 6) + ", " + f(hi, 6) + "]"});
         }
     });

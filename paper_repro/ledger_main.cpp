@@ -1,11 +1,14 @@
 // ledger: merges the generators' claim files into build/ledger.json and build/ledger.md,
-// prints the table, and (unless --no-fail) exits 1 when an invariant fails or a computed
-// verdict differs from the expected verdict recorded beside the claim.
+// prints the table, and (unless --no-fail) exits 1 when a row that must pass fails (kinds
+// invariant, input, calibrated) or a computed verdict differs from the expected verdict
+// recorded beside the claim. Verdicts are in the words of each row's kind
+// (report::verdict_words); only rows of kind "paper" count as reproduction claims.
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -99,16 +102,17 @@ int main(int argc, char** argv) {
             }
     nlohmann::json arr = nlohmann::json::array();
     std::ostringstream md;
-    md << "| id | source | quantity | paper | reproduced | tolerance | verdict | expected | note |\n"
-       << "|---|---|---|---|---|---|---|---|---|\n";
-    std::printf("%-28s %-12s %-12s %-14s %-15s %s\n", "id", "paper", "reproduced", "tolerance", "verdict", "status");
+    md << "| id | kind | source | quantity | paper | reproduced | tolerance | verdict | expected | note |\n"
+       << "|---|---|---|---|---|---|---|---|---|---|\n";
+    std::printf("%-34s %-13s %-12s %-12s %-14s %-28s %s\n", "id", "kind", "paper", "reproduced", "tolerance", "verdict",
+                "status");
     for (const auto& c : claims) {
         const std::string v = dobshape::report::verdict(c);
         arr.push_back(dobshape::report::to_json(c));
         std::string status = "ok";
-        if (c.kind == "invariant" && v != "reproduced") {
-            status = "INVARIANT FAILS";
-            messages.push_back("invariant '" + c.id + "' fails: " + fmt(c.reproduced) + " vs " + fmt(c.paper) + " " +
+        if (dobshape::report::must_pass(c.kind) && !dobshape::report::passes(c)) {
+            status = c.kind == "invariant" ? "INVARIANT FAILS" : "MUST PASS, FAILS";
+            messages.push_back(c.kind + " '" + c.id + "' fails: " + fmt(c.reproduced) + " vs " + fmt(c.paper) + " " +
                                cmp_symbol(c) + fmt(c.tolerance));
             ++problems;
         } else if (v != c.expected_verdict) {
@@ -117,9 +121,9 @@ int main(int argc, char** argv) {
                                "' (paper " + fmt(c.paper) + ", reproduced " + fmt(c.reproduced) + ")");
             ++problems;
         }
-        std::printf("%-28s %-12s %-12s %-14s %-15s %s\n", c.id.c_str(), fmt(c.paper).c_str(), fmt(c.reproduced).c_str(),
-                    (cmp_symbol(c) + fmt(c.tolerance)).c_str(), v.c_str(), status.c_str());
-        md << "| `" << c.id << "` | " << md_escape(c.source) << " | " << md_escape(c.quantity)
+        std::printf("%-34s %-13s %-12s %-12s %-14s %-28s %s\n", c.id.c_str(), c.kind.c_str(), fmt(c.paper).c_str(),
+                    fmt(c.reproduced).c_str(), (cmp_symbol(c) + fmt(c.tolerance)).c_str(), v.c_str(), status.c_str());
+        md << "| `" << c.id << "` | " << c.kind << " | " << md_escape(c.source) << " | " << md_escape(c.quantity)
            << (c.unit.empty() ? "" : " [" + c.unit + "]") << " | " << fmt(c.paper) << " | " << fmt(c.reproduced) << " | "
            << cmp_symbol(c) << fmt(c.tolerance) << " (" << md_escape(c.tolerance_reason) << ") | **" << v << "** | "
            << c.expected_verdict << " | " << md_escape(c.note) << " |\n";
@@ -131,12 +135,22 @@ int main(int argc, char** argv) {
         std::cerr << "ledger: " << e.what() << "\n";
         return 2;
     }
-    std::size_t nrep = 0;
-    for (const auto& c : claims)
-        if (c.kind == "paper" && dobshape::report::verdict(c) == "reproduced") ++nrep;
-    std::size_t npaper = static_cast<std::size_t>(std::count_if(claims.begin(), claims.end(), [](const Claim& c) { return c.kind == "paper"; }));
-    std::printf("\n%zu rows (%zu paper claims, %zu reproduced); wrote %s/ledger.json and %s/ledger.md\n", claims.size(),
-                npaper, nrep, out_dir.c_str(), out_dir.c_str());
+    // Counts per kind: rows, and rows whose verdict is the kind's pass word.
+    std::map<std::string, std::pair<std::size_t, std::size_t>> per_kind;
+    for (const auto& c : claims) {
+        auto& k = per_kind[c.kind];
+        ++k.first;
+        if (dobshape::report::passes(c)) ++k.second;
+    }
+    std::printf("\n%zu rows; wrote %s/ledger.json and %s/ledger.md\n", claims.size(), out_dir.c_str(), out_dir.c_str());
+    for (const auto& kind : dobshape::report::kinds()) {
+        const auto it = per_kind.find(kind);
+        if (it == per_kind.end()) continue;
+        const auto w = dobshape::report::verdict_words(kind);
+        std::printf("  %-13s %3zu rows: %3zu %s, %3zu %s%s\n", kind.c_str(), it->second.first, it->second.second,
+                    w.pass.c_str(), it->second.first - it->second.second, w.fail.c_str(),
+                    dobshape::report::counts_as_reproduction(kind) ? "  (the reproduction claims)" : "");
+    }
     for (const auto& m : messages) std::fprintf(stderr, "ledger: %s\n", m.c_str());
     if (claims.empty()) {
         std::fprintf(stderr, "ledger: no claims found in %s\n", claims_dir.c_str());

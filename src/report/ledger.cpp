@@ -18,7 +18,26 @@
 
 namespace dobshape::report {
 
-std::string verdict(const Claim& c) {
+const std::vector<std::string>& kinds() {
+    static const std::vector<std::string> k{"paper", "invariant", "forensics", "reconstructed", "input", "calibrated"};
+    return k;
+}
+
+VerdictWords verdict_words(const std::string& kind) {
+    if (kind == "paper") return {"reproduced", "not reproduced"};
+    if (kind == "invariant") return {"holds", "fails"};
+    if (kind == "forensics") return {"hypothesis fits", "does not fit (not adopted)"};
+    if (kind == "reconstructed") return {"met", "not met"};
+    if (kind == "input") return {"input as printed", "input differs"};
+    if (kind == "calibrated") return {"calibrated", "calibration missed"};
+    throw InvalidArgument("ledger: unknown row kind '" + kind + "'");
+}
+
+bool counts_as_reproduction(const std::string& kind) { return kind == "paper"; }
+
+bool must_pass(const std::string& kind) { return kind == "invariant" || kind == "input" || kind == "calibrated"; }
+
+bool passes(const Claim& c) {
     bool ok = false;
     if (std::isfinite(c.reproduced) && std::isfinite(c.paper) && c.tolerance >= 0.0) {
         switch (c.comparison) {
@@ -27,7 +46,27 @@ std::string verdict(const Claim& c) {
             case Comparison::AtLeast: ok = c.reproduced >= c.paper - c.tolerance; break;
         }
     }
-    return ok ? "reproduced" : "not reproduced";
+    return ok;
+}
+
+std::string verdict(const Claim& c) {
+    const VerdictWords w = verdict_words(c.kind);
+    return passes(c) ? w.pass : w.fail;
+}
+
+void validate(const Claim& c) {
+    if (c.id.empty()) throw InvalidArgument("ledger: claim without id");
+    VerdictWords w;
+    try {
+        w = verdict_words(c.kind);
+    } catch (const InvalidArgument&) {
+        throw InvalidArgument("ledger: claim '" + c.id + "' has unknown kind '" + c.kind + "'");
+    }
+    if (must_pass(c.kind) && c.expected_verdict != w.pass)
+        throw InvalidArgument("ledger: claim '" + c.id + "' of kind '" + c.kind + "' must expect '" + w.pass + "'");
+    if (c.expected_verdict != w.pass && c.expected_verdict != w.fail)
+        throw InvalidArgument("ledger: claim '" + c.id + "' of kind '" + c.kind + "' needs expected_verdict '" + w.pass +
+                              "' or '" + w.fail + "', not '" + c.expected_verdict + "'");
 }
 
 std::string to_string(Comparison c) {
@@ -63,6 +102,7 @@ nlohmann::json to_json(const Claim& c) {
             {"comparison", to_string(c.comparison)},
             {"kind", c.kind},
             {"verdict", verdict(c)},
+            {"passes", passes(c)},
             {"expected_verdict", c.expected_verdict},
             {"note", c.note}};
 }
@@ -83,15 +123,12 @@ Claim claim_from_json(const nlohmann::json& j) {
     c.kind = j.value("kind", "paper");
     c.expected_verdict = j.at("expected_verdict").get<std::string>();
     c.note = j.value("note", "");
+    validate(c);
     return c;
 }
 
 void ClaimSet::add(Claim c) {
-    if (c.id.empty()) throw InvalidArgument("ledger: claim without id");
-    if (c.expected_verdict != "reproduced" && c.expected_verdict != "not reproduced")
-        throw InvalidArgument("ledger: claim '" + c.id + "' needs expected_verdict 'reproduced' or 'not reproduced'");
-    if (c.kind != "paper" && c.kind != "invariant")
-        throw InvalidArgument("ledger: claim '" + c.id + "' has unknown kind '" + c.kind + "'");
+    validate(c);
     for (const auto& o : claims_)
         if (o.id == c.id) throw InvalidArgument("ledger: duplicate claim id '" + c.id + "'");
     claims_.push_back(std::move(c));
