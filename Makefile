@@ -95,12 +95,14 @@ clean:
 
 # --- docs (issue 6) ---
 # make docs        the Doxygen walkthrough: build/docs/html/index.html (warnings are errors).
-#                  Pages: docs/pages/*.md, expanded by docs/build_pages.py (ledger tables from
-#                  build/ledger.json, figures from build/figures); MathJax from libjs-mathjax,
-#                  linked into the html folder so the pages work offline.
+#                  Pages: docs/pages/*.md, expanded by docs/build_pages.py (ledger tables, boxes
+#                  and numbers from build/ledger.json and build/data, figures from build/figures,
+#                  the side tree in reading order through a generated layout file; it fails on a
+#                  "not reproduced" row without a reason); block diagrams by graphviz (\dot);
+#                  MathJax from libjs-mathjax, linked into the html folder so the pages work offline.
 # make docs-check  renders the pages in headless Chromium (Debian package chromium; part of
-#                  make test), screenshots them into build/docs/screenshots, and fails if a figure
-#                  is missing or an equation is not typeset.
+#                  make test), screenshots every page whole (its height measured in Chromium) into
+#                  build/docs/screenshots, and fails if a figure is missing or an equation is not typeset.
 DOCS     := $(BUILD)/docs
 MATHJAX  ?= /usr/share/javascript/mathjax
 CHROMIUM ?= chromium
@@ -108,11 +110,15 @@ CHROMIUM ?= chromium
 
 docs: figures
 	rm -rf $(DOCS)/pages $(DOCS)/html
-	python3 docs/build_pages.py --pages docs/pages --ledger $(BUILD)/ledger.json --figures $(FIGDIR) --out $(DOCS)/pages
+	mkdir -p $(DOCS)/pages
+	doxygen -l $(DOCS)/pages/DoxygenLayout.default.xml >/dev/null
+	python3 docs/build_pages.py --pages docs/pages --ledger $(BUILD)/ledger.json --figures $(FIGDIR) --data $(DATA) \
+	  --out $(DOCS)/pages --layout-in $(DOCS)/pages/DoxygenLayout.default.xml
 	( cat docs/Doxyfile; \
 	  echo "OUTPUT_DIRECTORY = $(DOCS)"; \
 	  echo "INPUT = $(DOCS)/pages src paper_repro/lib"; \
 	  echo "USE_MDFILE_AS_MAINPAGE = $(DOCS)/pages/index.md"; \
+	  echo "LAYOUT_FILE = $(DOCS)/pages/DoxygenLayout.xml"; \
 	  echo "IMAGE_PATH = $(FIGDIR)" ) | doxygen -
 	@test -f $(MATHJAX)/MathJax.js || { echo "docs: $(MATHJAX)/MathJax.js missing (apt-get install libjs-mathjax)"; exit 1; }
 	ln -sfn $(MATHJAX) $(DOCS)/html/mathjax
