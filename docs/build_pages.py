@@ -6,8 +6,9 @@ Nothing of the ledger is retyped: every table, box and number is generated from 
 
   @SUMMARY@              reproduction counts per row kind and the table of the paper's claims
   @LEDGER_TABLE@         the whole ledger: the paper's claims (by section), the other kinds collapsible
-  @ROWS_SOURCE:<text>@   ledger rows whose source contains <text> (e.g. "Fig. 5"), grouped the same way
-  @ROWS_ID:<prefix>@     ledger rows whose id starts with <prefix>
+  @ROWS_SOURCE:<text>@   ledger rows whose source contains <text> (e.g. "Fig. 5"; "Fig. 5|Eq. (15)" for
+                         either), grouped the same way
+  @ROWS_ID:<prefix>@     ledger rows whose id starts with <prefix> ("a_|b_" for either)
   @BOX:<id>,<id>,...@    a small paper-vs-ours box of those rows (the headline numbers of a page)
   @FIGURE:<name>|<caption>@   \\image html <figures>/<name>.png with a one-sentence caption, or a
                          visible "missing figure" marker that `make docs-check` rejects
@@ -173,9 +174,9 @@ class Linker:
     def row_href(self, cid):
         return "ledger.html#ledger-" + cid
 
-    def __call__(self, text):
+    def __call__(self, text, ids=True):
         t = html.escape(text, quote=False)
-        if self.id_re:
+        if ids and self.id_re:
             t = self.id_re.sub(lambda m: '<a href="%s"><code>%s</code></a>' % (self.row_href(m.group(1)), m.group(1)), t)
         # "(a)" / "(b)" not glued to a figure number ("Fig. 4(a)" stays as it is).
         t = re.sub(r"(?<![0-9A-Za-z])\((a|b)\)", lambda m: '<a href="fig3.html#reading_%s" title="Fig. 3, reading (%s)">(%s)</a>'
@@ -210,7 +211,7 @@ def tolerance_words(c):
 
 # --- tables -------------------------------------------------------------------------------------
 
-def row_html(c, link, anchor=True):
+def row_html(c, link, anchor=True, notes=True):
     unit = (" [" + html.escape(c["unit"]) + "]") if c.get("unit") else ""
     rid = ' id="ledger-%s"' % html.escape(c["id"]) if anchor else ""
     expected = ""
@@ -218,27 +219,31 @@ def row_html(c, link, anchor=True):
         expected = ' <b class="nok">(expected: %s)</b>' % html.escape(c["expected_verdict"])
     head = ('<tr class="row"%s><td><a href="%s"><code>%s</code></a><br><small class="src">%s</small></td>'
             "<td>%s%s</td><td>%s</td><td class=\"%s\"><b>%s</b>%s</td></tr>"
-            % (rid, link.row_href(c["id"]), html.escape(c["id"]), link(c.get("source", "")), link(c.get("quantity", "")),
+            % (rid, link.row_href(c["id"]), html.escape(c["id"]), link(c.get("source", ""), ids=False),
+               link(c.get("quantity", ""), ids=False),
                unit, link(comparison_words(c)), verdict_class(c), html.escape(verdict_of(c)), expected))
     note = "<b>Tolerance</b> (%s): %s." % (html.escape(tolerance_words(c)), link(c.get("tolerance_reason", "") or "none given"))
     if c.get("note"):
         note += " <b>Note:</b> " + link(c["note"])
+    if not notes:
+        return head.replace('<tr class="row"', "<tr", 1)
     return head + '\n<tr class="note"><td colspan="4">%s</td></tr>' % note
 
 
-def one_table(rows, link, anchors):
+def one_table(rows, link, anchors, notes=True):
     h = ['<table class="doxtable dobshape-ledger"><colgroup><col class="c-id"><col class="c-q"><col class="c-cmp">'
          '<col class="c-v"></colgroup>',
          "<tr><th>row and source</th><th>quantity</th><th>paper vs ours (comparison)</th><th>verdict</th></tr>"]
     for c in rows:
-        h.append(row_html(c, link, anchor=c["id"] not in anchors))
+        h.append(row_html(c, link, anchor=c["id"] not in anchors, notes=notes))
         anchors.add(c["id"])
     h.append("</table>")
     return "\n".join(h)
 
 
 def grouped_tables(rows, link, anchors, open_paper=True):
-    """The paper's claims first (sorted by section, open); every other kind in its own collapsible group."""
+    """The paper's claims first (sorted by section, open); every other kind in its own collapsible group,
+    except that without paper rows the forensics or reconstructed rows are the subject and stay open."""
     if not rows:
         return "<p><em>No ledger rows for this section.</em></p>"
     out = []
@@ -248,7 +253,8 @@ def grouped_tables(rows, link, anchors, open_paper=True):
             continue
         npass = sum(1 for c in rs if passes(c))
         words = "%d %s, %d %s" % (npass, PASS_WORD[kind], len(rs) - npass, fail_word(rs, kind))
-        if kind == "paper" and open_paper:
+        has_paper = any(c.get("kind", "paper") == "paper" for c in rows)
+        if (kind == "paper" and open_paper) or (not has_paper and kind not in ("invariant", "input", "calibrated")):
             out.append("<p><b>%s</b> (%d rows: %s)</p>" % (html.escape(title), len(rs), html.escape(words)))
             out.append(one_table(rs, link, anchors))
         else:
@@ -277,7 +283,7 @@ def box(ids, claims_by_id, link):
         rel = {"at_most": "≤ ", "at_least": "≥ "}.get(comp, "")
         h.append('<tr><td><a href="%s"><code>%s</code></a></td><td>%s</td><td>%s%s%s</td><td>%s%s</td>'
                  '<td class="%s">%s</td></tr>'
-                 % (link.row_href(cid), html.escape(cid), link(short_quantity(c)), rel, fmt(c.get("paper")), unit,
+                 % (link.row_href(cid), html.escape(cid), link(short_quantity(c), ids=False), rel, fmt(c.get("paper")), unit,
                     fmt(c.get("reproduced"), 4), unit, verdict_class(c), html.escape(verdict_of(c))))
     h.append("</table>")
     return "\n".join(h)
@@ -321,7 +327,9 @@ def summary(claims, link, anchors):
                  '; every row is on the <a href="ledger.html">ledger page</a>.')
     head += "</p>"
     rows = sort_rows([c for c in claims if c.get("kind", "paper") == "paper"])
-    return head + one_table(rows, link, anchors)
+    head += ("<p>Each row links to its entry on the ledger page, with the tolerance and its reason and a note "
+             "with the measured numbers (and, for a row that does not reproduce, why).</p>")
+    return head + one_table(rows, link, anchors, notes=False)
 
 
 def summary_md(claims):
@@ -516,11 +524,13 @@ def expand(name, text, claims, claims_by_id, link, a, order):
         elif key == "LEDGER_TABLE":
             emit_html(grouped_tables(claims, link, anchors))
         elif key == "ROWS_SOURCE":
-            emit_html(grouped_tables([c for c in claims if arg in c.get("source", "") and c["id"] not in anchors], link,
-                                     anchors))
+            alts = [x for x in arg.split("|") if x]
+            emit_html(grouped_tables([c for c in claims if any(x in c.get("source", "") for x in alts)
+                                      and c["id"] not in anchors], link, anchors))
         elif key == "ROWS_ID":
-            emit_html(grouped_tables([c for c in claims if c["id"].startswith(arg) and c["id"] not in anchors], link,
-                                     anchors))
+            prefixes = tuple(x for x in arg.split("|") if x)
+            emit_html(grouped_tables([c for c in claims if c["id"].startswith(prefixes) and c["id"] not in anchors],
+                                     link, anchors))
         elif key == "BOX":
             ids = [i.strip() for i in arg.split(",") if i.strip()]
             for i in ids:
