@@ -12,8 +12,9 @@ Nothing of the ledger is retyped: every table, box and number is generated from 
   @BOX:<id>,<id>,...@    a small paper-vs-ours box of those rows (the headline numbers of a page)
   @FIGURE:<name>|<caption>@   \\image html <figures>/<name>.png with a one-sentence caption, or a
                          visible "missing figure" marker that `make docs-check` rejects
-  @FIGURE?:<name>|<caption>@  the same for a figure that may not exist yet: when absent, a visible
-                         note of class dobshape-optional-figure (docs-check accepts it, and says so)
+  @FIGURE?:<name>|<caption>@  the same for a figure that may not exist yet: while no figures/<name>.gp
+                         draws it, a visible note of class dobshape-optional-figure (docs-check accepts
+                         it, and says so); once the script exists, the PNG is required as for @FIGURE@
   @FIGURES:<name>@       every <figures>/<name>*.png (name followed by a non-digit), captioned by name
 
 and anywhere in a line:
@@ -541,7 +542,10 @@ def expand(name, text, claims, claims_by_id, link, a, order):
             if "|" not in (arg or ""):
                 raise PageError("@%s:name|caption@ needs a caption" % key)
             fname, cap = arg.split("|", 1)
-            out.append(figure(fname.strip(), cap, a.figures, optional=(key == "FIGURE?")))
+            fname = fname.strip()
+            # Optional only while no script draws it: once figures/<name>.gp exists, its PNG is required.
+            optional = key == "FIGURE?" and not os.path.isfile(os.path.join(a.scripts, fname + ".gp"))
+            out.append(figure(fname, cap, a.figures, optional=optional))
         elif key == "FIGURES":
             out.append(figures(arg, a.figures))
         else:
@@ -559,6 +563,7 @@ def main():
     ap.add_argument("--ledger", required=True)
     ap.add_argument("--figures", required=True)
     ap.add_argument("--data", default="build/data")
+    ap.add_argument("--scripts", default="figures", help="the gnuplot scripts (figures/*.gp)")
     ap.add_argument("--out", required=True)
     ap.add_argument("--layout-in", default=None)
     a = ap.parse_args()
