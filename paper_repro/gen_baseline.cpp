@@ -21,6 +21,7 @@
 #include <string>
 
 #include "analysis/freqresp.hpp"
+#include "analysis/frequency_grid.hpp"
 #include "baseline.hpp"
 #include "case_study.hpp"
 #include "design.hpp"
@@ -137,7 +138,13 @@ int main(int argc, char** argv) {
                 dat += " " + col;
             }
             dat += "\n";
-            for (double fhz : logspace(-1.0, 4.0, 501)) {
+            // 0.1 Hz .. 10 kHz: 501 log points plus the lightly damped poles and zeros of every S
+            // (the plant's mode is a notch of each: frequency_grid.hpp)
+            std::vector<const StateSpace*> ss;
+            for (const LoopNumbers& L : b.loops) ss.push_back(&L.S);
+            const std::vector<double> fgrid = to_hz(frequency_grid(ss, std::log10(2.0 * std::numbers::pi * 0.1),
+                                                                   std::log10(2.0 * std::numbers::pi * 1e4), 501));
+            for (double fhz : fgrid) {
                 char line[64];
                 std::snprintf(line, sizeof line, "%.6g", fhz);
                 dat += line;
@@ -198,6 +205,32 @@ int main(int argc, char** argv) {
                 e += line;
             }
             ctx.write_data("baseline_steady.dat", e);
+            // running max |y - r| from the window start (full rate, every 20th sample written)
+            std::vector<std::vector<double>> env;
+            for (const BaselineTimeLoop* L : {&t_nod, &t_lsb, &t_lsa, &t_cl}) env.push_back(running_max_error(L->sd, ts.t_steady));
+            std::string ev = "# running max |y - r| [nm] from t = " + fixed(ts.t_steady, 4) +
+                             " s\n# t_s nodob ls_b ls_a classical\n";
+            for (Index k = 0; k < t_nod.sd.kept(); ++k) {
+                if (t_nod.sd.t[static_cast<std::size_t>(k)] < ts.t_steady || (k % 20 != 0 && k + 1 != t_nod.sd.kept())) continue;
+                const auto kk = static_cast<std::size_t>(k);
+                char line[200];
+                std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f\n", t_nod.sd.t[kk], env[0][kk] * 1e9,
+                              env[1][kk] * 1e9, env[2][kk] * 1e9, env[3][kk] * 1e9);
+                ev += line;
+            }
+            ctx.write_data("baseline_envelope.dat", ev);
+            GnuplotVars v;
+            v.set("t_ss", ts.t_steady)
+                .set("corner_hz", ts.corner_hz)
+                .set("err_nodob", t_nod.err * 1e9)
+                .set("err_ls_b", t_lsb.err * 1e9)
+                .set("err_ls_a", t_lsa.err * 1e9)
+                .set("err_classical", t_cl.err * 1e9)
+                .set("settle_classical", t_cl.settle_s)
+                .set("claim_dob_nm", kDobClaim * 1e9)
+                .set("claim_nodob_nm", kNoDobClaim * 1e9)
+                .set("steady_band_nm", kSteadyBand * 1e9);
+            ctx.write_gp_vars("baseline_labels.gp", v);
         }
         const std::string tsum = "steady-state max|y - r| for t >= " + fixed(ts.t_steady, 4) + " s (window of Fig. 7), corner " +
                                  fixed(ts.corner_hz, 4) + " Hz: no DOB " + fixed(t_nod.err * 1e9, 3) + " nm, loop-shaping (b) " +

@@ -132,6 +132,69 @@ int main(int argc, char** argv) {
             b += line;
         }
         ctx.write_data("fig7b.dat", b);
+
+        // Fig. 7(b) envelopes: running max |y - r| from the window start, at the full 40 kHz rate
+        // (written every 20th sample); the last value of each is the ledger's error.
+        {
+            const std::vector<const SimulationRecord*> recs{&sd[0], &sd[1], &sd[2], &ct[0], &ct[2]};
+            std::vector<double> run(recs.size(), 0.0);
+            std::string env = "# Fig. 7(b): running max |y - r| [nm] from t = " + f(t_ss, 4) +
+                              " s (40 kHz, every 20th sample written)\n# t_s nodob dob_inner dob_classical "
+                              "nodob_continuous dob_classical_continuous\n";
+            double ct_sd_nodob = 0.0, ct_sd_classical = 0.0;  // max |e_sd - e_ct| in the window
+            for (Index k = 0; k < sc.steps; ++k) {
+                if (sd[0].t[static_cast<std::size_t>(k)] < t_ss) continue;
+                for (std::size_t i = 0; i < recs.size(); ++i)
+                    run[i] = std::max(run[i], std::abs(recs[i]->y(0, k) - recs[i]->r(0, k)));
+                ct_sd_nodob = std::max(ct_sd_nodob, std::abs(sd[0].y(0, k) - ct[0].y(0, k)));
+                ct_sd_classical = std::max(ct_sd_classical, std::abs(sd[2].y(0, k) - ct[2].y(0, k)));
+                if (k % 20 != 0 && k + 1 != sc.steps) continue;
+                char line[200];
+                std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f %.6f\n", sd[0].t[static_cast<std::size_t>(k)],
+                              run[0] * 1e9, run[1] * 1e9, run[2] * 1e9, run[3] * 1e9, run[4] * 1e9);
+                env += line;
+            }
+            ctx.write_data("fig7b_envelope.dat", env);
+
+            // Fig. 7(a): do the curves lie on top of each other at the plot's scale? The figure
+            // says so when the largest difference over the run is below 1 % of the plotted range
+            // (0..160 nm: 1.6 nm, about the width of a line in the 900 px figure).
+            double d_ab = 0.0, d_0b = 0.0, y_lo = 0.0, y_hi = 0.0;
+            for (Index k = 0; k < sc.steps; ++k) {
+                d_ab = std::max(d_ab, std::abs(sd[1].y(0, k) - sd[2].y(0, k)));
+                d_0b = std::max(d_0b, std::abs(sd[0].y(0, k) - sd[2].y(0, k)));
+                for (const SimulationRecord* r : {&sd[0], &sd[1], &sd[2]}) {
+                    y_lo = std::min(y_lo, r->y(0, k));
+                    y_hi = std::max(y_hi, r->y(0, k));
+                }
+            }
+            const double overlap_thr = 0.01 * 160e-9;
+            auto overlap_text = [&](double d, const std::string& first, const std::string& bname) {
+                return d < overlap_thr ? first + " lies under " + bname + " (max difference " + f(d * 1e9, 2) + " nm)"
+                                       : first + " and " + bname + " differ by up to " + f(d * 1e9, 2) + " nm";
+            };
+            GnuplotVars v;
+            v.set("t_ss", t_ss)
+                .set("corner_hz", fc)
+                .set("err_nodob", err[0] * 1e9)
+                .set("err_inner", err[1] * 1e9)
+                .set("err_classical", err[2] * 1e9)
+                .set("err_nodob_ct", err_ct[0] * 1e9)
+                .set("err_classical_ct", err_ct[2] * 1e9)
+                .set("claim_dob_nm", kDobClaim * 1e9)
+                .set("claim_nodob_nm", kNoDobClaim * 1e9)
+                .set("steady_band_nm", kSteadyBand * 1e9)
+                .set("ct_vs_sd_nodob_nm", ct_sd_nodob * 1e9)
+                .set("ct_vs_sd_classical_nm", ct_sd_classical * 1e9)
+                .set("y_min_nm", y_lo * 1e9)
+                .set("y_max_nm", y_hi * 1e9)
+                .set("overlap_threshold_nm", overlap_thr * 1e9)
+                .set_text("overlap_ab_text", overlap_text(d_ab, "DOB (a)", "DOB (b)"))
+                .set_text("overlap_0b_text", overlap_text(d_0b, "without DOB", "DOB (b)"));
+            ctx.write_gp_vars("fig7_labels.gp", v);
+            std::printf("fig7a overlap: |y_a - y_b| <= %.3f nm, |y_0 - y_b| <= %.3f nm; window: |e_sd - e_ct| <= %.3f nm (no DOB), %.3f nm (b)\n",
+                        d_ab * 1e9, d_0b * 1e9, ct_sd_nodob * 1e9, ct_sd_classical * 1e9);
+        }
         ctx.write_data("fig7_summary.json",
                        nlohmann::json{{"corner_hz", fc},
                                       {"steady_state_from_s", t_ss},

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "analysis/freqresp.hpp"
+#include "analysis/frequency_grid.hpp"
 #include "design.hpp"
 #include "generator.hpp"
 #include "lti/interconnect.hpp"
@@ -267,20 +268,24 @@ int main(int argc, char** argv) {
                     mu_rec_a.ray.k_max, mu_asp.sweep.peak_upper, mu_asp.sweep.peak_lower, mu_asp.ray.k_max);
 
         // ------------------------------------------------------------ figure data
-        std::vector<double> fq;
-        for (int i = 0; i <= 1200; ++i) fq.push_back(std::pow(10.0, -1.0 + 5.0 * i / 1200.0));  // 0.1 Hz .. 10 kHz
+        // 0.1 Hz .. 10 kHz: 1201 log points plus the lightly damped poles and zeros of every plotted
+        // Q and S (frequency_grid.hpp), and the resonance detail of before
+        const StateSpace Qp_ss = to_ss(q_printed_tf()), Qa_ss = q_filter(cs.Gx, pd.dob.K), Qr_ss = q_filter(cs.Gx, r.dob.K);
+        const StateSpace S_a0 = dob_output_sensitivity(cs.Gx, pd.x.K, nullptr, Fig3Reading::Classical),
+                         S_ab = dob_output_sensitivity(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical),
+                         S_r0 = dob_output_sensitivity(cs.Gx, r.x.K, nullptr, Fig3Reading::Classical),
+                         S_rb = dob_output_sensitivity(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical);
+        std::vector<double> fq = to_hz(frequency_grid({&Qp_ss, &Qa_ss, &Qr_ss, &S_a0, &S_ab, &S_r0, &S_rb},
+                                                      std::log10(two_pi * 0.1), std::log10(two_pi * 1e4), 1201));
         const double fres = PlantParameters{}.wn / two_pi;
         for (int i = 0; i <= 400; ++i) fq.push_back(fres * (0.8 + 0.4 * i / 400.0));  // resonance detail
         std::sort(fq.begin(), fq.end());
-        const auto qp = mag_db(to_ss(q_printed_tf()), fq), qa = mag_db(q_filter(cs.Gx, pd.dob.K), fq),
-                   qr = mag_db(q_filter(cs.Gx, r.dob.K), fq);
+        fq.erase(std::unique(fq.begin(), fq.end()), fq.end());
+        const auto qp = mag_db(Qp_ss, fq), qa = mag_db(Qa_ss, fq), qr = mag_db(Qr_ss, fq);
         std::string qd = "# f_Hz |Q| dB: printed Eq. (15), as-printed weights (ours), reconstructed weights (ours)\n";
         for (std::size_t i = 0; i < fq.size(); ++i) qd += sig(fq[i], 10) + " " + f(qp[i], 6) + " " + f(qa[i], 6) + " " + f(qr[i], 6) + "\n";
         ctx.write_data("recon_q.dat", qd);
-        const auto sa0 = mag_db(dob_output_sensitivity(cs.Gx, pd.x.K, nullptr, Fig3Reading::Classical), fq),
-                   sab = mag_db(dob_output_sensitivity(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical), fq),
-                   sr0 = mag_db(dob_output_sensitivity(cs.Gx, r.x.K, nullptr, Fig3Reading::Classical), fq),
-                   srb = mag_db(dob_output_sensitivity(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical), fq);
+        const auto sa0 = mag_db(S_a0, fq), sab = mag_db(S_ab, fq), sr0 = mag_db(S_r0, fq), srb = mag_db(S_rb, fq);
         std::string sd = "# f_Hz |S| dB (reading (b)): as printed without DOB, as printed with DOB, reconstructed without DOB, reconstructed with DOB\n";
         for (std::size_t i = 0; i < fq.size(); ++i)
             sd += sig(fq[i], 10) + " " + f(sa0[i], 6) + " " + f(sab[i], 6) + " " + f(sr0[i], 6) + " " + f(srb[i], 6) + "\n";
@@ -291,6 +296,41 @@ int main(int argc, char** argv) {
                   f((s_asp_b.y(0, k) - s_asp_b.r(0, k)) * 1e9, 5) + " " + f((s_rec_0.y(0, k) - s_rec_0.r(0, k)) * 1e9, 5) + " " +
                   f((s_rec_b.y(0, k) - s_rec_b.r(0, k)) * 1e9, 5) + "\n";
         ctx.write_data("recon_step.dat", st);
+        {
+            // running max |y - r| from the window start (full rate; every 40th sample written, as recon_step.dat)
+            std::vector<std::vector<double>> env;
+            for (const SimulationRecord* sr : {&s_asp_0, &s_asp_b, &s_rec_0, &s_rec_b}) env.push_back(running_max_error(*sr, t_ss));
+            std::string ev = "# running max |y - r| [nm] from t = " + f(t_ss, 4) +
+                             " s: as printed without DOB, as printed (b), reconstructed without DOB, reconstructed (b)\n";
+            for (Index k = 0; k < s_rec_b.kept(); ++k) {
+                const auto kk = static_cast<std::size_t>(k);
+                if (s_rec_b.t[kk] < t_ss || (k % 40 != 0 && k + 1 != s_rec_b.kept())) continue;
+                ev += f(s_rec_b.t[kk], 5) + " " + f(env[0][kk] * 1e9, 5) + " " + f(env[1][kk] * 1e9, 5) + " " +
+                      f(env[2][kk] * 1e9, 5) + " " + f(env[3][kk] * 1e9, 5) + "\n";
+            }
+            ctx.write_data("recon_envelope.dat", ev);
+            // signed disturbance-free offsets (y - r after 2 s) and the step's first error
+            const auto signed_offset = [&](const SampledDataLoop& l) {
+                Scenario s0;
+                s0.steps = static_cast<Index>(std::llround(2.0 / sample_time()));
+                const SimulationRecord rec0 = simulate_case(l, s0);
+                return rec0.y(0, rec0.kept() - 1) - rec0.r(0, rec0.kept() - 1);
+            };
+            GnuplotVars v;
+            v.set("t_ss", t_ss)
+                .set("corner_hz", fc)
+                .set("err_printed_nodob", e_asp_0 * 1e9)
+                .set("err_printed_b", e_asp_b * 1e9)
+                .set("err_recon_nodob", e_rec_0 * 1e9)
+                .set("err_recon_b", e_rec_b * 1e9)
+                .set("offset_recon_b", signed_offset(loop_rec_b) * 1e9)
+                .set("offset_recon_nodob", signed_offset(loop_rec_0) * 1e9)
+                .set("offset_printed_b", signed_offset(loop_asp_b) * 1e9)
+                .set("step_error_at_0", (s_rec_b.y(0, 0) - s_rec_b.r(0, 0)) * 1e9)
+                .set("claim_dob_nm", kDobClaim * 1e9)
+                .set("steady_band_nm", kSteadyBand * 1e9);
+            ctx.write_gp_vars("recon_labels.gp", v);
+        }
         ctx.write_data("recon_mu_printed.dat", mu_table("as-printed weights, reading (b)", mu_asp.sweep));
         ctx.write_data("recon_mu_recon.dat", mu_table("reconstructed weights (ours), reading (b)", mu_rec.sweep));
         j["pipeline"] = {{"corner_hz", fc},

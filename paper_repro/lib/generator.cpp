@@ -1,5 +1,6 @@
 #include "generator.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -19,6 +20,40 @@ std::string sig(double v, int digits) {
     char b[64];
     std::snprintf(b, sizeof b, "%.*g", digits, v);
     return b;
+}
+
+GnuplotVars& GnuplotVars::set(const std::string& name, double v) {
+    char b[64];
+    if (std::isfinite(v))
+        std::snprintf(b, sizeof b, "%.17g", v);
+    else
+        std::snprintf(b, sizeof b, "NaN");
+    lines_.emplace_back(name, b);
+    return *this;
+}
+
+GnuplotVars& GnuplotVars::set_text(const std::string& name, const std::string& text) {
+    std::string q = "\"";
+    for (char c : text) {
+        if (c == '"' || c == '\\') q += '\\';
+        if (c == '\n') {
+            q += "\\n";
+            continue;
+        }
+        q += c;
+    }
+    lines_.emplace_back(name, q + "\"");
+    return *this;
+}
+
+std::string GnuplotVars::str() const {
+    std::string s = "# written by the generator: numbers for the figure script (gnuplot assignments)\n";
+    for (const auto& [n, v] : lines_) s += n + " = " + v + "\n";
+    return s;
+}
+
+void GeneratorContext::write_gp_vars(const std::string& name, const GnuplotVars& vars) const {
+    write_data(name, vars.str());
 }
 
 void GeneratorContext::write_data(const std::string& name, const std::string& text) const {

@@ -8,10 +8,29 @@
 /// written (atomically) when the generator completed.
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "report/ledger.hpp"
 
 namespace dobshape::paper {
+
+/// Numbers and short texts for a figure script, written as gnuplot assignments
+/// (`name = 1.2345678901234567`, `name_text = "..."`) to DATA/NAME.gp by
+/// GeneratorContext::write_gp_vars(); the script reads them with `load dat('NAME.gp')`, so
+/// every number a figure annotates comes from the generator, none is typed in a script.
+class GnuplotVars {
+public:
+    /// A number, written with 17 significant digits (round trip).
+    GnuplotVars& set(const std::string& name, double v);
+    /// A text (the script prints it as it is; double quotes and backslashes are escaped).
+    GnuplotVars& set_text(const std::string& name, const std::string& text);
+    /// The assignments, one a line.
+    std::string str() const;
+
+private:
+    std::vector<std::pair<std::string, std::string>> lines_;
+};
 
 struct GeneratorContext {
     std::string data_dir;  ///< where the generator writes its data files (exists)
@@ -20,6 +39,8 @@ struct GeneratorContext {
     std::string data_path(const std::string& name) const { return data_dir + "/" + name; }
     /// Writes a text file atomically under data_dir.
     void write_data(const std::string& name, const std::string& text) const;
+    /// Writes DATA/name (e.g. "fig7_labels.gp") with the gnuplot assignments of \p vars.
+    void write_gp_vars(const std::string& name, const GnuplotVars& vars) const;
 };
 
 /// v with `digits` digits after the decimal point (printf "%.*f"), for ledger notes.

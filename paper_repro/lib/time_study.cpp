@@ -100,6 +100,16 @@ double max_tracking_error(const SimulationRecord& rec, double t_from) {
     return e;
 }
 
+std::vector<double> running_max_error(const SimulationRecord& rec, double t_from) {
+    std::vector<double> out(static_cast<std::size_t>(rec.kept()), 0.0);
+    double e = 0.0;
+    for (Index j = 0; j < rec.kept(); ++j) {
+        if (rec.t[static_cast<std::size_t>(j)] >= t_from) e = std::max(e, std::abs(rec.y(0, j) - rec.r(0, j)));
+        out[static_cast<std::size_t>(j)] = e;
+    }
+    return out;
+}
+
 double settling_time(const SampledDataLoop& loop, double band, double horizon_s) {
     Scenario s;
     s.steps = static_cast<Index>(std::llround(horizon_s / sample_time()));

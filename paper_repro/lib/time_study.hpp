@@ -73,6 +73,10 @@ SimulationRecord simulate_case_continuous(LoopCase c, const Scenario& s, Index d
 /// max |y − r| over the records' samples with t ≥ t_from.
 double max_tracking_error(const SimulationRecord& rec, double t_from);
 
+/// Running max |y − r| over the samples with t ≥ t_from (0 before t_from), one value per kept
+/// sample: the envelope plotted under Fig. 7(b); its last value is max_tracking_error().
+std::vector<double> running_max_error(const SimulationRecord& rec, double t_from);
+
 /// Start of the "steady state" of Fig. 7(b): the first time after which the disturbance-free
 /// step error stays below `band` for every listed case (computed from their simulations).
 double settling_time(const std::vector<LoopCase>& cases, double band, double horizon_s);
