@@ -11,13 +11,17 @@
 //
 // Writes data/fig9_{dob,inner,nodob}.dat, data/fig9.json and the ledger rows mu_peak_upper,
 // mu_peak_lower, rs_margin_bruteforce, rs_margin_bruteforce_nodob, rs_worst_point and invariants.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <tuple>
+#include <utility>
 
 #include "analysis/freqresp.hpp"
+#include "analysis/frequency_grid.hpp"
 #include "design.hpp"
 #include "generator.hpp"
 #include "lti/interconnect.hpp"
@@ -74,6 +78,18 @@ double cover_radius(const SecondOrderUncertainty& u, double w) {
     return r;
 }
 
+/// The largest upper bound above 150 Hz (below 3 kHz): the secondary peak of Fig. 9 [rad/s];
+/// 0 if the sweep has no point there.
+double secondary_peak(const MuSweep& sw) {
+    std::size_t ib = sw.w.size();
+    for (std::size_t i = 0; i < sw.w.size(); ++i) {
+        const double fz = sw.w[i] / (2.0 * M_PI);
+        if (fz < 150.0 || fz > 3000.0) continue;
+        if (ib == sw.w.size() || sw.bounds[i].upper.bound > sw.bounds[ib].upper.bound) ib = i;
+    }
+    return ib == sw.w.size() ? 0.0 : sw.w[ib];
+}
+
 LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading reading, const UncertainPlant& up,
                    const std::vector<double>& base_grid_exp, int n_rays) {
     const auto& cs = case_study();
@@ -86,9 +102,28 @@ LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading 
     L.M = uncertain_closed_loop(up, L.controller);
     if (!(abscissa(L.M.A) < 0.0)) throw NumericalFailure(name + ": nominal closed loop is unstable");
     const BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
-    const std::vector<double> w =
-        mu_frequency_grid(L.M, base_grid_exp[0], base_grid_exp[1], static_cast<std::size_t>(base_grid_exp[2]), 0.05, 80);
+    // base log grid refined around the lightly damped closed-loop modes (frequency_grid.hpp)
+    FrequencyGridOptions go;
+    go.points_per_mode = 81;
+    std::vector<double> w =
+        frequency_grid(L.M, base_grid_exp[0], base_grid_exp[1], static_cast<std::size_t>(base_grid_exp[2]), go);
+    // The real-parameter mu peaks are a fraction of a hertz wide: sweep again with the grid
+    // refined (linear) around both peaks and around the secondary peak above 150 Hz, twice
+    // (+-1 % then +-0.05 % of the peak frequency; +-5 % then +-0.2 % for the secondary one), so
+    // that the plotted curves resolve the peaks, not only the golden-section point mu_sweep adds.
+    auto around = [&](double wc, double rel, int n) {
+        if (!(wc > 0.0)) return;
+        for (int i = 0; i <= n; ++i) w.push_back(wc * (1.0 - rel + 2.0 * rel * i / n));
+    };
     L.sweep = mu_sweep(L.M, s, w);
+    for (const auto& [rel, rel2, n] : {std::tuple{1e-2, 5e-2, 200}, std::tuple{5e-4, 2e-3, 100}}) {
+        around(L.sweep.w_peak_upper, rel, n);
+        around(L.sweep.w_peak_lower, rel, n);
+        around(secondary_peak(L.sweep), rel2, 2 * n);
+        std::sort(w.begin(), w.end());
+        w.erase(std::unique(w.begin(), w.end()), w.end());
+        L.sweep = mu_sweep(L.M, s, w);
+    }
     //! [fig9_mu]
     const StateSpace S = dob_output_sensitivity(cs.Gx, pd.x.K, Kdob, reading);
     const FrequencyResponse fs(S);
@@ -196,6 +231,53 @@ int main(int argc, char** argv) {
                                                          {"sigma_min_I_minus_M_Delta", sw.bounds[il].lower.sigma_min}}}};
         }
         ctx.write_data("fig9.json", j.dump(2) + "\n");
+
+        // Numbers for the figure: the peaks of every bound, and what the secondary bump of the
+        // upper bound above 150 Hz is (the closed-loop mode of M nearest to it).
+        {
+            GnuplotVars v;
+            for (auto [tag, L] : {std::pair{"dob", &dob}, std::pair{"inner", &inner}, std::pair{"nodob", &nodob}}) {
+                const std::string t = tag;
+                v.set(t + "_up", L->sweep.peak_upper)
+                    .set(t + "_lo", L->sweep.peak_lower)
+                    .set(t + "_f_up", L->sweep.w_peak_upper / (2.0 * M_PI))
+                    .set(t + "_f_lo", L->sweep.w_peak_lower / (2.0 * M_PI))
+                    .set(t + "_kmax", L->ray.k_max);
+            }
+            const PlantParameters pp;
+            for (auto [tag, L] : {std::pair{"dob", &dob}, std::pair{"nodob", &nodob}}) {
+                const std::string t = tag;
+                const double wb = secondary_peak(L->sweep);
+                const auto it = std::find(L->sweep.w.begin(), L->sweep.w.end(), wb);
+                if (it == L->sweep.w.end()) continue;
+                const MuBounds& b = L->sweep.bounds[static_cast<std::size_t>(it - L->sweep.w.begin())];
+                // the nominal closed-loop mode nearest to it, and the perturbation of the lower bound
+                const VectorXcd p = balance(L->M).poles();
+                Index kp = -1;
+                for (Index i = 0; i < p.size(); ++i)
+                    if (p[i].imag() > 0.0 && (kp < 0 || std::abs(std::abs(p[i]) - wb) < std::abs(std::abs(p[kp]) - wb))) kp = i;
+                v.set(t + "_bump_f", wb / (2.0 * M_PI)).set(t + "_bump_mu", b.upper.bound).set(t + "_bump_lo", b.lower.bound);
+                std::string text = "secondary peak " + f(b.upper.bound, 3) + " at " + f(wb / (2.0 * M_PI), 1) + " Hz";
+                if (b.lower.bound > 0.0 && b.lower.Delta.rows() == 3) {
+                    const double d1 = b.lower.Delta(0, 0).real(), d2 = b.lower.Delta(2, 2).real();
+                    const double wn1 = pp.wn * (1.0 + kWnVariation * d1), z1 = pp.zeta * (1.0 + kZetaVariation * d2);
+                    v.set(t + "_bump_wn_hz", wn1 / (2.0 * M_PI)).set(t + "_bump_zeta", z1).set(t + "_bump_scale", 1.0 / b.lower.bound);
+                    text += ":\na real perturbation " + f(1.0 / b.lower.bound, 1) + " times the box (f_n = " +
+                            f(wn1 / (2.0 * M_PI), 1) + " Hz, {/Symbol z} = " + sig(z1, 2) + ")\nputs a closed-loop pole at " +
+                            f(wb / (2.0 * M_PI), 1) + " Hz";
+                }
+                if (kp >= 0) {
+                    const double fp = std::abs(p[kp]) / (2.0 * M_PI), zp = -p[kp].real() / std::abs(p[kp]);
+                    v.set(t + "_bump_pole_f", fp).set(t + "_bump_pole_zeta", zp);
+                    if (zp > 0.3)
+                        text += "; not a mode of the nominal loop\n(nearest: " + f(fp, 0) + " Hz, {/Symbol z} = " + f(zp, 2) + ")";
+                    std::printf("%s: secondary mu peak %.5f (lower %.5f) at %.3f Hz; nearest nominal closed-loop mode %.2f Hz, zeta %.3f\n",
+                                L->name.c_str(), b.upper.bound, b.lower.bound, wb / (2.0 * M_PI), fp, zp);
+                }
+                v.set_text(t == "dob" ? "bump_text" : "bump_text_nodob", text);
+            }
+            ctx.write_gp_vars("fig9_labels.gp", v);
+        }
 
         std::printf("loop                              mu_up     mu_low    mu_C      inv-cover  k_max     1/k_max   worst delta\n");
         for (const LoopResult* L : {&dob, &inner, &nodob})
