@@ -2,16 +2,16 @@
 # corner frequency (bottom; the corner used for Figs. 6 and 7 is calibrated on the no-DOB 13 nm).
 data_dir = ARG1; out_file = ARG2
 load 'figures/style.gp'
-stats dat('fig6_corner.dat') using 1 nooutput
-fc = STATS_min
+load dat('fig6_labels.gp')
+fc = corner_hz
 set multiplot layout 2,1
 set xlabel "time [s]"
 set ylabel "d [nm]"
-set title sprintf("Output disturbance (seeded low-pass noise, corner %.3g Hz, max |d| = 50 nm)", fc)
-set yrange [-55:55]
+set title sprintf("Fig. 6: output disturbance (seeded low-pass noise, corner %.3g Hz calibrated, max |d| = %.0f nm)", fc, d_max_nm)
+set yrange [-1.1 * d_max_nm : 1.1 * d_max_nm]
 set xrange [0:10]
 plot dat('fig6.dat') using 1:2 with lines ls 1 title "d(t)"
-set title "Steady-state tracking error vs. disturbance corner frequency"
+set title "Fig. 6 (ours): steady-state tracking error vs. the disturbance's unknown corner frequency"
 set logscale xy
 set xrange [*:*]
 set yrange [*:*]
@@ -20,9 +20,10 @@ set xlabel "corner frequency f_c [Hz]"
 set ylabel "max |y - r| [nm]"
 set key left top
 set arrow 1 from fc, graph 0 to fc, graph 1 nohead ls 5
+set label 1 sprintf("calibrated corner f_c = %.3g Hz\n(no-DOB error = %.0f nm there)", fc, claim_nodob_nm) at fc, graph 0.12 left offset 0.5,0 font ",9"
 plot dat('fig6_sweep.dat') using 1:2 with linespoints ls 2 pt 6 title "without DOB", \
      dat('fig6_sweep.dat') using 1:3 with linespoints ls 3 pt 4 title "DOB, reading (a)", \
      dat('fig6_sweep.dat') using 1:4 with linespoints ls 1 pt 7 title "DOB, reading (b)", \
-     13 with lines ls 5 title "13 nm (paper, no DOB)", \
-     1 with lines ls 4 title "1 nm (paper, DOB)"
+     claim_nodob_nm with lines ls 5 title sprintf("%.0f nm (paper, no DOB)", claim_nodob_nm), \
+     claim_dob_nm with lines ls 4 title sprintf("%.0f nm (paper, DOB: below this)", claim_dob_nm)
 unset multiplot

@@ -8,10 +8,13 @@
 #include <cstdio>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "analysis/dob_analysis.hpp"
 #include "analysis/freqresp.hpp"
+#include "analysis/frequency_grid.hpp"
+#include "analysis/hinf_norm.hpp"
 #include "design.hpp"
 #include "generator.hpp"
 #include "lti/interconnect.hpp"
@@ -28,14 +31,23 @@ std::string f(double v, int digits = 4) { return sig(v, digits); }
 
 double db(double x) { return 20.0 * std::log10(x); }
 
+std::string list_hz(const std::vector<double>& v) {
+    std::string out;
+    for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + sig(v[i], 4);
+    return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     return run_generator(argc, argv, "gen_fig4", [](GeneratorContext& ctx) {
         const PaperDesign& pd = paper_design();
-        const std::vector<double> fhz = logspace(-2.0, 5.0, 1400);
-        std::vector<double> w(fhz.size());
-        for (std::size_t i = 0; i < w.size(); ++i) w[i] = 2.0 * kPi * fhz[i];
+        // 0.01 Hz .. 100 kHz: 1400 log points plus the refinement at the lightly damped poles and
+        // zeros of every plotted curve (frequency_grid.hpp; the plant's zeta = 0.0035 peak is
+        // 0.35 % wide, the log spacing alone is 1.2 %)
+        const std::vector<double> w = frequency_grid({&pd.dob.Gs, &pd.x.Gs, &pd.dob.K, &pd.x.K}, std::log10(2.0 * kPi * 1e-2),
+                                                     std::log10(2.0 * kPi * 1e5), 1400);
+        const std::vector<double> fhz = to_hz(w);
 
         // (a) G_s: the channels and the singular values of the block-diagonal model.
         const FrequencyResponse fd(pd.dob.Gs), fx(pd.x.Gs);
@@ -80,7 +92,48 @@ int main(int argc, char** argv) {
         const double slope_x = (db(std::abs(fx.at(2.0 * kPi * bx / 10.0)(0, 0))) - db(std::abs(fx.at(2.0 * kPi * 1.0)(0, 0)))) /
                                std::log10(bx / 10.0);
 
+        // Every 0 dB crossing of |L| on the grid (bisection in log f between grid points): L_DOB
+        // crosses three times (down at its bandwidth, then up and down again around the mode);
+        // the ledger's bandwidth is the first crossing from above (gain_crossover()).
+        auto crossings = [&](const FrequencyResponse& fr) {
+            std::vector<double> out;
+            auto mag = [&](double wk) { return std::abs(fr.at(wk)(0, 0)); };
+            for (std::size_t i = 1; i < w.size(); ++i) {
+                const bool a_above = mag(w[i - 1]) > 1.0, b_above = mag(w[i]) > 1.0;
+                if (a_above == b_above) continue;
+                double a = w[i - 1], b = w[i];
+                for (int it = 0; it < 200 && b / a > 1.0 + 1e-13; ++it) {
+                    const double m = std::sqrt(a * b);
+                    ((mag(m) > 1.0) == a_above ? a : b) = m;
+                }
+                out.push_back(std::sqrt(a * b) / (2.0 * kPi));
+            }
+            return out;
+        };
+        const std::vector<double> cross_d = crossings(fd), cross_x = crossings(fx);
+        // the plotted peaks against the H-inf norms (the grid must resolve them)
+        double grid_peak_d = 0.0, grid_peak_x = 0.0;
+        for (double wk : w) {
+            grid_peak_d = std::max(grid_peak_d, std::abs(fd.at(wk)(0, 0)));
+            grid_peak_x = std::max(grid_peak_x, std::abs(fx.at(wk)(0, 0)));
+        }
+        const HinfNormResult hd = hinf_norm(pd.dob.Gs), hx = hinf_norm(pd.x.Gs);
+        if (!hd.ok || !hx.ok) throw NumericalFailure("gen_fig4: H-inf norm of G_s: " + hd.failure + hx.failure);
+        GnuplotVars v;
+        v.set("n_cross_dob", static_cast<double>(cross_d.size())).set("n_cross_x", static_cast<double>(cross_x.size()));
+        for (std::size_t i = 0; i < cross_d.size(); ++i) v.set("cross_dob_" + std::to_string(i + 1), cross_d[i]);
+        for (std::size_t i = 0; i < cross_x.size(); ++i) v.set("cross_x_" + std::to_string(i + 1), cross_x[i]);
+        v.set("ledger_bw_dob", bd).set("ledger_bw_x", bx).set("paper_bw_dob", 50.0).set("paper_bw_x", 100.0)
+            .set("peak_dob_db", db(hd.norm)).set("peak_dob_hz", hd.peak_frequency / (2.0 * kPi))
+            .set("grid_peak_dob_db", db(grid_peak_d)).set("ld_dc_db", ld_dc);
+        ctx.write_gp_vars("fig4_labels.gp", v);
+
         nlohmann::json j;
+        j["ld_crossings_hz"] = cross_d;
+        j["lx_crossings_hz"] = cross_x;
+        j["ld_peak_db"] = db(hd.norm);
+        j["ld_grid_peak_db"] = db(grid_peak_d);
+        j["grid_points"] = w.size();
         j["ld_bandwidth_hz"] = bd;
         j["lx_bandwidth_hz"] = bx;
         j["ld_achieved_crossover_hz"] = bd_ach;
@@ -100,7 +153,8 @@ int main(int argc, char** argv) {
                         Comparison::Within, "paper", "not reproduced",
                         "crossover " + f(bd, 4) + " Hz; L_DOB DC gain " + f(ld_dc, 3) +
                             " dB (paper: 3 dB), so the 0 dB crossover is also the -3 dB-from-DC point of the low-pass; "
-                            "achieved loop K_inf L_DOB crosses at " + f(bd_ach, 4) + " Hz." + why});
+                            "achieved loop K_inf L_DOB crosses at " + f(bd_ach, 4) + " Hz." + why + " |L_DOB| crosses 0 dB " +
+                            std::to_string(cross_d.size()) + " times (" + list_hz(cross_d) + " Hz); this row is the first."});
         ctx.claims.add({"lx_bandwidth_hz", "Sec. 3, Fig. 4(a)", "bandwidth of L_x = W_x2 G_x W_x1 (0 dB crossover of |L_x|)", "Hz",
                         100.0, bx, 5.0, "'100Hz' read as stated to the nearest 10 Hz: half a unit = 5 Hz",
                         Comparison::Within, "paper", "not reproduced",
@@ -127,6 +181,17 @@ int main(int argc, char** argv) {
                             "'-20dB/decade' printed as an integer: half a unit", Comparison::Within, "paper",
                             "reproduced", "|K_x| falls " + f(-slope_k, 3) + " dB over the decade 0.1..1 Hz"});
         }
+        for (auto [id, name, grid, h, wpk] : {std::tuple{"fig4a_peak_resolved_dob", "L_DOB", grid_peak_d, hd.norm, hd.peak_frequency},
+                                               std::tuple{"fig4a_peak_resolved_x", "L_x", grid_peak_x, hx.norm, hx.peak_frequency}})
+            ctx.claims.add({id, "Fig. 4(a)",
+                            std::string("peak of |") + name + "| on the plotted grid vs its H-inf norm (the figure shows the true peak)",
+                            "dB", db(h), db(grid), 0.1,
+                            "0.1 dB: a third of a pixel on the figure's axes; the grid (frequency_grid.hpp) samples within "
+                            "0.1 half-bandwidths of a resonance, which loses at most ~0.04 dB",
+                            Comparison::Within, "invariant", "reproduced",
+                            "grid " + f(db(grid), 5) + " dB, H-inf norm " + f(db(h), 5) + " dB at " +
+                                f(wpk / (2.0 * kPi), 5) + " Hz, " +
+                                std::to_string(w.size()) + " grid points"});
         ctx.claims.add({"fig4_block_diagonal_sigma", "Eq. (12), (14)",
                         "singular values of block-diagonal G_s equal the sorted channel magnitudes (max rel. diff)", "",
                         0.0, blk, 1e-7,

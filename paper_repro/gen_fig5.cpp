@@ -17,6 +17,7 @@
 
 #include "analysis/dob_analysis.hpp"
 #include "analysis/freqresp.hpp"
+#include "analysis/frequency_grid.hpp"
 #include "design.hpp"
 #include "generator.hpp"
 #include "synthesis/dob.hpp"
@@ -76,9 +77,12 @@ int main(int argc, char** argv) {
         const double printed_cutoff_hz = minus3db_frequency(to_ss(qp)) / (2.0 * kPi);
 
         // --- frequency data (Fig. 5: 0.1 Hz .. 10 kHz) ---
-        const std::vector<double> fhz = logspace(-1.0, 4.0, 1200);
-        std::vector<double> w(fhz.size());
-        for (std::size_t i = 0; i < w.size(); ++i) w[i] = 2.0 * kPi * fhz[i];
+        // 0.1 Hz .. 10 kHz: 1200 log points plus the lightly damped poles and zeros of our Q, the
+        // printed Q, K_DOB and the plant (frequency_grid.hpp; the notch of Q is 0.35 % wide)
+        const StateSpace qp_ss = to_ss(qp);
+        const std::vector<double> w = frequency_grid({&qa.Q, &qp_ss, &K, &cs.Gx}, std::log10(2.0 * kPi * 0.1),
+                                                     std::log10(2.0 * kPi * 1e4), 1200);
+        const std::vector<double> fhz = to_hz(w);
         const FrequencyResponse fq(qa.Q), fr(qa.reduced.sys), fg(cs.Gx), fk(K);
         std::vector<cd> q10(w.size()), qpr(w.size()), qred(w.size()), kk(w.size()), gg(w.size());
         for (std::size_t i = 0; i < w.size(); ++i) {
@@ -199,6 +203,56 @@ int main(int argc, char** argv) {
                       {"rel_diff", p2.rel_diff}, {"grid_max_rel_diff", p2.grid_max_rel_diff},
                       {"dropped_markov_rel", p2.dropped_markov_rel}, {"route", p2.route}};
         ctx.write_data("fig5.json", j.dump(2) + "\n");
+        {
+            // Numbers for the figure: |Q(0)| ours and printed, the cut-offs, and the notch of our Q
+            // (its lightly damped zeros) beside the plant's mode and K_DOB's lightly damped roots.
+            GnuplotVars v;
+            v.set("q_dc_ours_db", qa.dc_gain_db)
+                .set("q_dc_ours", std::pow(10.0, qa.dc_gain_db / 20.0))
+                .set("q_dc_printed", std::abs(qp.num.back() / qp.den.back()))
+                .set("q_dc_printed_db", 20.0 * std::log10(std::abs(qp.num.back() / qp.den.back())))
+                .set("q_cutoff_ours_hz", qa.cutoff_hz)
+                .set("q_cutoff_printed_hz", printed_cutoff_hz)
+                .set("paper_cutoff_hz", 50.0);
+            const PlantParameters p0;
+            v.set("plant_mode_hz", p0.wn / (2.0 * kPi)).set("plant_zeta", p0.zeta);
+            const std::vector<LightlyDampedRoot> qz = lightly_damped_roots(qa.minimal.sys, 0.05, true);
+            const LightlyDampedRoot* notch = nullptr;
+            for (const LightlyDampedRoot& r : qz)
+                if (r.is_zero && (!notch || r.damping() < notch->damping())) notch = &r;
+            if (notch) {
+                v.set("notch_hz", std::abs(notch->s) / (2.0 * kPi)).set("notch_zeta", notch->damping());
+                // depth on the grid: |Q| at the notch relative to the DC gain
+                double qmin = std::numeric_limits<double>::infinity();
+                for (std::size_t i = 0; i < w.size(); ++i)
+                    if (std::abs(w[i] / std::abs(notch->s) - 1.0) < 0.05) qmin = std::min(qmin, std::abs(q10[i]));
+                v.set("notch_db", 20.0 * std::log10(qmin));
+                // Q = -K_DOB G_x/(1 - K_DOB G_x) vanishes where K_DOB G_x does: G_x has no finite
+                // zeros, so a notch of Q is a zero of K_DOB. Name the K_DOB zero and the plant mode
+                // it sits on when they agree to 1 % (else say only what the notch is).
+                const LightlyDampedRoot* kz = nullptr;
+                for (const LightlyDampedRoot& r : lightly_damped_roots(K, 0.05, true))
+                    if (r.is_zero && (!kz || std::abs(r.s - notch->s) < std::abs(kz->s - notch->s))) kz = &r;
+                const double fn = std::abs(notch->s) / (2.0 * kPi), fp = p0.wn / (2.0 * kPi);
+                std::string text = "notch at " + f(fn, 4) + " Hz ({/Symbol z} = " + f(notch->damping(), 2) + ")";
+                if (kz && std::abs(std::abs(kz->s) / std::abs(notch->s) - 1.0) < 0.01)
+                    text += ":\na zero pair of K_{DOB}\n(Q = 0 where K_{DOB}G_x = 0)";
+                if (std::abs(fn / fp - 1.0) < 0.01)
+                    text += ",\nat the plant's mode (" + f(fp, 4) + " Hz, zeta = " + f(p0.zeta, 2) +
+                            "): the controller cancels the lightly damped resonance";
+                v.set_text("notch_text", text);
+            }
+            std::string roots;
+            for (const auto* sys : {&K, &cs.Gx})
+                for (const LightlyDampedRoot& r : lightly_damped_roots(*sys, 0.05, true))
+                    roots += std::string(sys == &K ? "K_DOB " : "G_x ") + (r.is_zero ? "zero " : "pole ") +
+                             f(std::abs(r.s) / (2.0 * kPi), 5) + " Hz zeta " + f(r.damping(), 3) + "; ";
+            for (const LightlyDampedRoot& r : qz)
+                roots += std::string("Q ") + (r.is_zero ? "zero " : "pole ") + f(std::abs(r.s) / (2.0 * kPi), 5) + " Hz zeta " +
+                         f(r.damping(), 3) + "; ";
+            std::printf("lightly damped roots: %s\n", roots.c_str());
+            ctx.write_gp_vars("fig5_labels.gp", v);
+        }
 
         std::printf("Q: DC %.4f dB, -3 dB cut-off %.3f Hz, realized order %ld, minimal %ld, reduced %ld, rel. degree %d (pz %d)\n",
                     qa.dc_gain_db, qa.cutoff_hz, static_cast<long>(qa.Q.nx()), static_cast<long>(qa.minimal.order),
@@ -250,7 +304,7 @@ int main(int argc, char** argv) {
                         "(~||A||^2 eps ~ 1e-10 after balancing): 1e-8 leaves a factor ~50",
                         Comparison::Within, "invariant", "reproduced",
                         "two-block " + f(p2.two_block_hinf, 10) + ", four-block " + f(p2.four_block_hinf, 10) +
-                            "; pointwise sigma_max max rel. diff on 1200 points " + f(p2.grid_max_rel_diff, 3) +
+                            "; pointwise sigma_max max rel. diff on " + std::to_string(w.size()) + " points " + f(p2.grid_max_rel_diff, 3) +
                             "; route: " + p2.route});
         // Each side evaluates G_x (or its factors) through a realization: near the resonance the
         // relative error of (jwI - A)^-1 B grows like eps/(2 zeta) (zeta = 0.0035 of Eq. (11)).

@@ -70,6 +70,12 @@ int main(int argc, char** argv) {
         ctx.write_data("fig6.dat", out);
         ctx.write_data("fig6_corner.dat", "# calibrated corner [Hz] and the no-DOB target [nm]\n" + f(fc, 6) + " " +
                                               f(kNoDobClaim * 1e9, 3) + "\n");
+        ctx.write_gp_vars("fig6_labels.gp", GnuplotVars()
+                                                .set("corner_hz", fc)
+                                                .set("d_max_nm", peak * 1e9)
+                                                .set("claim_nodob_nm", kNoDobClaim * 1e9)
+                                                .set("claim_dob_nm", kDobClaim * 1e9)
+                                                .set("t_ss", t_ss));
         ctx.write_data("fig6_calibration.json",
                        nlohmann::json{{"corner_hz", fc},
                                       {"seed", kDisturbanceSeed},

@@ -216,6 +216,30 @@ int main(int argc, char** argv) {
             for (double v : c->mc.values) dat += f(v, 8) + "\n";
             ctx.write_data(std::string("forensics_mc_") + (c == &x ? "x" : "dob") + ".dat", dat);
         }
+        {
+            std::string dat = "# eps_max(G_s) = min(eps_dob, eps_x) for each joint Monte Carlo sample (draw order)\n";
+            for (double v : gs) dat += f(v, 8) + "\n";
+            ctx.write_data("forensics_mc_gs.dat", dat);
+            std::size_t from_dob = 0;  // samples where the DOB channel sets eps_max(G_s)
+            for (std::size_t i = 0; i < gs.size(); ++i) from_dob += dob.mc.values[i] < x.mc.values[i] ? 1 : 0;
+            GnuplotVars v;
+            v.set("gs_from_dob", static_cast<double>(from_dob))
+                .set("paper_eps", pe)
+                .set("paper_eps_tol", tol_eps)
+                .set("eps_x_nominal", x.mc.nominal)
+                .set("eps_dob_nominal", dob.mc.nominal)
+                .set("eps_gs_nominal", std::min(x.mc.nominal, dob.mc.nominal))
+                .set("eps_x_lo", x.lo)
+                .set("eps_x_hi", x.hi)
+                .set("eps_dob_lo", dob.lo)
+                .set("eps_dob_hi", dob.hi)
+                .set("eps_gs_lo", gs_lo)
+                .set("eps_gs_hi", gs_hi)
+                .set("samples_x", static_cast<double>(x.mc.values.size()))
+                .set("samples_dob", static_cast<double>(dob.mc.values.size()))
+                .set("vertices_x", static_cast<double>(x.vertices.vertices));
+            ctx.write_gp_vars("forensics_labels.gp", v);
+        }
         j["G_s"] = {{"mc_lo", gs_lo}, {"mc_hi", gs_hi}};
         j["seed"] = kSeed;
         nlohmann::json pj = nlohmann::json::array();
