@@ -21,6 +21,7 @@ set ylabel "max |y - r| [nm]"
 set key left top
 set arrow 1 from fc, graph 0 to fc, graph 1 nohead ls 5
 set label 1 sprintf("calibrated corner f_c = %.3g Hz\n(no-DOB error = %.0f nm there)", fc, claim_nodob_nm) at fc, graph 0.12 left offset 0.5,0 font ",9"
+if (exists("overlap_a0_text")) set label 2 overlap_a0_text at graph 0.6, graph 0.3 font ",9"
 plot dat('fig6_sweep.dat') using 1:2 with linespoints ls 2 pt 6 title "without DOB", \
      dat('fig6_sweep.dat') using 1:3 with linespoints ls 3 pt 4 title "DOB, reading (a)", \
      dat('fig6_sweep.dat') using 1:4 with linespoints ls 1 pt 7 title "DOB, reading (b)", \

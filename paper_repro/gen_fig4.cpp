@@ -112,13 +112,10 @@ int main(int argc, char** argv) {
         };
         const std::vector<double> cross_d = crossings(fd), cross_x = crossings(fx);
         // the plotted peaks against the H-inf norms (the grid must resolve them)
-        double grid_peak_d = 0.0, grid_peak_x = 0.0;
-        for (double wk : w) {
-            grid_peak_d = std::max(grid_peak_d, std::abs(fd.at(wk)(0, 0)));
-            grid_peak_x = std::max(grid_peak_x, std::abs(fx.at(wk)(0, 0)));
-        }
-        const HinfNormResult hd = hinf_norm(pd.dob.Gs), hx = hinf_norm(pd.x.Gs);
-        if (!hd.ok || !hx.ok) throw NumericalFailure("gen_fig4: H-inf norm of G_s: " + hd.failure + hx.failure);
+        double grid_peak_d = 0.0;
+        for (double wk : w) grid_peak_d = std::max(grid_peak_d, std::abs(fd.at(wk)(0, 0)));
+        const HinfNormResult hd = hinf_norm(pd.dob.Gs);
+        if (!hd.ok) throw NumericalFailure("gen_fig4: H-inf norm of L_DOB: " + hd.failure);
         GnuplotVars v;
         v.set("n_cross_dob", static_cast<double>(cross_d.size())).set("n_cross_x", static_cast<double>(cross_x.size()));
         for (std::size_t i = 0; i < cross_d.size(); ++i) v.set("cross_dob_" + std::to_string(i + 1), cross_d[i]);
@@ -181,8 +178,8 @@ int main(int argc, char** argv) {
                             "'-20dB/decade' printed as an integer: half a unit", Comparison::Within, "paper",
                             "reproduced", "|K_x| falls " + f(-slope_k, 3) + " dB over the decade 0.1..1 Hz"});
         }
-        for (auto [id, name, grid, h, wpk] : {std::tuple{"fig4a_peak_resolved_dob", "L_DOB", grid_peak_d, hd.norm, hd.peak_frequency},
-                                               std::tuple{"fig4a_peak_resolved_x", "L_x", grid_peak_x, hx.norm, hx.peak_frequency}})
+        // (L_DOB only: the largest |L_x| is its DC gain, below the plotted range, not a resonance)
+        for (auto [id, name, grid, h, wpk] : {std::tuple{"fig4a_peak_resolved_dob", "L_DOB", grid_peak_d, hd.norm, hd.peak_frequency}})
             ctx.claims.add({id, "Fig. 4(a)",
                             std::string("peak of |") + name + "| on the plotted grid vs its H-inf norm (the figure shows the true peak)",
                             "dB", db(h), db(grid), 0.1,

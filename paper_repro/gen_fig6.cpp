@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
                             " s\n# corner_hz  err_nodob_nm  err_dob_inner_nm  err_dob_classical_nm\n";
         std::printf("corner [Hz]   no DOB [nm]   DOB (a) [nm]   DOB (b) [nm]\n");
         constexpr int n_sweep = 25;
+        double rel_a0 = 0.0;  // max |e_a/e_0 - 1| over the sweep: does reading (a) lie on the no-DOB curve?
         for (int i = 0; i < n_sweep; ++i) {
             const double fcs = 0.1 * std::pow(10.0, 3.0 * i / (n_sweep - 1));  // 0.1 .. 100 Hz
             LowFrequencyDisturbance gen(disturbance_spec(fcs));
@@ -50,6 +51,7 @@ int main(int argc, char** argv) {
             char line[160];
             std::snprintf(line, sizeof line, "%.6g %.6g %.6g %.6g\n", fcs, e0 * 1e9, ea * 1e9, eb * 1e9);
             sweep += line;
+            rel_a0 = std::max(rel_a0, std::abs(ea / e0 - 1.0));
             std::printf("%10.4g   %11.4f   %12.4f   %12.4f\n", fcs, e0 * 1e9, ea * 1e9, eb * 1e9);
         }
         ctx.write_data("fig6_sweep.dat", sweep);
@@ -75,7 +77,14 @@ int main(int argc, char** argv) {
                                                 .set("d_max_nm", peak * 1e9)
                                                 .set("claim_nodob_nm", kNoDobClaim * 1e9)
                                                 .set("claim_dob_nm", kDobClaim * 1e9)
-                                                .set("t_ss", t_ss));
+                                                .set("t_ss", t_ss)
+                                                .set("rel_a0", rel_a0)
+                                                // on the log axis (4 decades over ~190 px) one pixel is ~5 %
+                                                .set_text("overlap_a0_text",
+                                                          rel_a0 < 0.05 ? "DOB (a) lies under the no-DOB curve (max difference " +
+                                                                              f(100.0 * rel_a0, 1) + " %)"
+                                                                        : "DOB (a) and no DOB differ by up to " +
+                                                                              f(100.0 * rel_a0, 1) + " %"));
         ctx.write_data("fig6_calibration.json",
                        nlohmann::json{{"corner_hz", fc},
                                       {"seed", kDisturbanceSeed},
