@@ -18,7 +18,7 @@ if (strlen(out_file) > 4 && out_file[strlen(out_file)-3:] eq ".pdf") {
 }
 set output out_file
 # grid: mid-grey major lines and light minor lines, visible on screen and in print
-set grid xtics ytics mxtics lc rgb "#b4b4b4" lw 0.8 dt 1, lc rgb "#dedede" lw 0.6 dt 1
+set grid xtics ytics mxtics lt 1 lc rgb "#c4c4c4" lw 0.8, lt 1 lc rgb "#e6e6e6" lw 0.6
 set grid back
 set border lw 1.0
 # long legend samples (samplen 6): the dash patterns of styles 2-5 stay apart in grayscale
