@@ -118,14 +118,14 @@ docs: figures
 	ln -sfn $(MATHJAX) $(DOCS)/html/mathjax
 	@echo "docs: wrote $(DOCS)/html/index.html"
 
-# make readme: regenerate the summary table in README.md from the ledger (committed on purpose:
-# the README shows it); make readme-check fails when the committed table is out of date.
+# make readme: regenerate the headline (from build/ledger.json) and the summary table in README.md
+# (committed on purpose: the README shows them); make readme-check fails when either is out of date.
 .PHONY: readme readme-check
 readme: docs
-	python3 docs/update_readme.py --summary $(DOCS)/pages/summary.md.txt --readme README.md
+	python3 docs/update_readme.py --ledger $(BUILD)/ledger.json --summary $(DOCS)/pages/summary.md.txt --readme README.md
 
 readme-check: docs
-	python3 docs/update_readme.py --summary $(DOCS)/pages/summary.md.txt --readme README.md --check
+	python3 docs/update_readme.py --ledger $(BUILD)/ledger.json --summary $(DOCS)/pages/summary.md.txt --readme README.md --check
 
 docs-check: docs
 	python3 docs/check_docs.py --html $(DOCS)/html --pages $(DOCS)/pages --shots $(DOCS)/screenshots --chromium $(CHROMIUM)

@@ -29,6 +29,7 @@
 #include <new>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "core/error.hpp"
 #include "core/io_error.hpp"
@@ -46,6 +47,106 @@ namespace fs = std::filesystem;
 constexpr const char* kExitStatusHelp =
     "Exit status: 0 success, 1 numerical failure (well-formed spec without a design), 2 bad input "
     "(command line or spec; the message names the file and field), 3 I/O error (output cannot be written).";
+
+/// Words of `text` wrapped at `width` columns, every line starting with `indent`.
+std::string wrap(const std::string& text, const std::string& indent, std::size_t width = 100) {
+    std::string out, line = indent;
+    std::size_t start = 0;
+    while (start < text.size()) {
+        std::size_t end = text.find(' ', start);
+        if (end == std::string::npos) end = text.size();
+        const std::string word = text.substr(start, end - start);
+        if (line.size() > indent.size() && line.size() + 1 + word.size() > width) {
+            out += line + "\n";
+            line = indent;
+        }
+        line += (line.size() > indent.size() ? " " : "") + word;
+        start = end + 1;
+    }
+    return out + line + "\n";
+}
+
+std::string pad(const std::string& s, std::size_t n) { return s.size() >= n ? s + " " : s + std::string(n - s.size(), ' '); }
+
+/// The spec format, printed from the table the parser itself uses (io::spec_fields()).
+std::string spec_format_help() {
+    std::string h = "Spec format (a JSON object; every field is checked and an unknown field is refused):\n";
+    const char* titles[][2] = {{"spec", "top level"},
+                               {"system", "<system>: an object with exactly one of"},
+                               {"tf", "tf"},
+                               {"zpk", "zpk"},
+                               {"ss", "ss"}};
+    for (const auto& t : titles) {
+        h += std::string("  ") + t[1] + ":\n";
+        for (const io::SpecField& f : io::spec_fields()) {
+            if (std::string(f.object) != t[0]) continue;
+            const std::string def = std::string(f.object) == "system" ? "" : std::string("default: ") + f.default_value;
+            h += "    " + pad(f.name, 16) + pad(f.type, 26) + def + "\n" + wrap(f.meaning, "        ");
+        }
+    }
+    h += "  Coefficients, roots and matrix entries are zero or of magnitude within [1e-150, 1e150].\n";
+    return h;
+}
+
+/// A spec that designs (tests/test_cli.cpp runs it): examples/integral_disturbance_process.json.
+constexpr const char* kSpecExample = R"({
+  "name": "disturbance process with integral action",
+  "plant": {"zpk": {"z": [], "p": [-0.1, -20, -20], "k": 8000}},
+  "W1": {"tf": {"num": [1, 2], "den": [1, 0]}},
+  "gamma_factor": 1.1,
+  "sample_rate_hz": 1000
+})";
+
+/// One field of the design result (`dobshape design`, the report's result.json).
+struct OutputField {
+    const char* name;
+    const char* meaning;
+};
+
+/// The fields of io::to_json() (src/io/result_json.cpp); tests/test_cli.cpp checks that every
+/// key of a printed result is listed.
+const std::vector<OutputField>& output_fields() {
+    static const std::vector<OutputField> f = {
+        {"plant", "{nu, ny, nx, form}: inputs, outputs, states of G and the form it was given in"},
+        {"feedback_convention", "\"positive: u = K y\" (connect K with positive feedback; in a negative-feedback tool use -K)"},
+        {"gamma_factor, gamma_min, gamma", "the spec's factor, gamma_min = 1/eps_max (Eq. 5) and gamma = factor * gamma_min"},
+        {"eps_max", "maximum stability margin of G_s = W2 G W1 (Eq. 5); > 0.25 is the usual guideline for a good loop shape"},
+        {"achieved_norm", "the Eq. (4) norm ||[I; K_inf](I - G_s K_inf)^-1 M^-1|| of the shaped loop, <= gamma; 1/achieved_norm is the robustness margin"},
+        {"achieved_norm_upper, achieved_norm_lower", "certified bounds of that norm"},
+        {"achieved_norm_peak_rad_s", "frequency of its peak [rad/s]"},
+        {"shaped_plant_order", "states of G_s = W2 G W1"},
+        {"controller_integrators", "poles of K at s = 0 from the weights (integral action; counted for continuous designs)"},
+        {"controller", "K = W1 K_inf W2 as {A, B, C, D} (plus Ts when discrete): u = K y"},
+        {"shaped_controller", "K_inf, the controller of G_s (Eq. 14; SLICOT SB10KD/SB10ZD formulas when discrete)"},
+        {"closed_loop_stable", "true when the loop of the plant and K is stable (checked also in verification)"},
+        {"closed_loop_abscissa", "continuous: largest real part of the closed-loop poles [rad/s]"},
+        {"care", "continuous: {x, z}, diagnostics of the two Riccati equations of Eq. (6) (residual, conditioning)"},
+        {"Ts, formula, closed_loop_spectral_radius, dare, rcond, x_routes_rel_difference, gamma_min_hankel",
+         "discrete designs: the sample time, SB10KD or SB10ZD, the largest closed-loop pole magnitude, the three DAREs' "
+         "diagnostics, reciprocal condition numbers, the two routes to X and gamma_min by the Hankel norm"},
+        {"sample_rate_hz", "the spec's rate (1/Ts for a discrete spec), when given"},
+        {"Q", "SISO: the Q-filter of Eq. (10), Q = -K G (1 - K G)^-1, as ss, tf and zpk; tf or zpk is null (with tf_omitted / "
+              "zpk_omitted saying why) when it does not reproduce the verified state space"},
+        {"q_dc_gain_db", "SISO: 20 log10 |Q(0)| (|Q(1)| in z): 0 dB with integral action"},
+        {"q_order, q_realization_order", "SISO: states of the printed (minimal) Q and of the Eq. (10) realization"},
+        {"q_reduction", "SISO: {proposed_order, kept, mismatch_ratio, note}, the checked minimal realization of Q"},
+        {"q_relative_degree", "SISO: poles minus zeros of Q (null when its zeros are not reliable)"},
+        {"verification", "{<check>: {passed, measured, relation, bound, what}, all_passed}: every independent check of "
+                         "the design; a failed check is exit status 1, never a printed result"},
+    };
+    return f;
+}
+
+std::string output_help() {
+    std::string h = "Output (JSON, `design` on stdout or --out, `report` as result.json):\n";
+    for (const OutputField& f : output_fields()) h += wrap(f.name, "  ") + wrap(f.meaning, "        ");
+    return h;
+}
+
+std::string full_footer() {
+    return spec_format_help() + "\nExample:\n" + std::string(kSpecExample) + "\n\n" + output_help() + "\n" +
+           kExitStatusHelp;
+}
 
 /// Messages stay one line and bounded: control characters (a newline in a file name or key)
 /// are shown as '?', and anything past 2000 bytes is cut at a whole UTF-8 character.
@@ -149,7 +250,8 @@ int main(int argc, char** argv) {
                  "Positive feedback everywhere: u = K y."};
     app.require_subcommand(1);
     app.set_version_flag("--version", "dobshape 0.1.0");
-    app.footer(kExitStatusHelp);
+    const std::string footer = full_footer();
+    app.footer(footer);
 
     std::string spec_path, out, format = "json";
     double prewarp_hz = 0.0;
@@ -158,7 +260,7 @@ int main(int argc, char** argv) {
                                                     "plant) and print the result as JSON");
     design->add_option("spec", spec_path, "design spec (JSON)")->required();
     design->add_option("--out", out, "write the result to FILE instead of stdout");
-    design->footer(kExitStatusHelp);
+    design->footer(footer);
 
     CLI::App* exp = app.add_subcommand("export", "discretize the Q-filter and the controllers at the spec's sample rate "
                                                  "(Tustin; a discrete design, spec with \"Ts\", is exported as designed) and write them as second-order sections and balanced state "
@@ -168,13 +270,13 @@ int main(int argc, char** argv) {
     exp->add_option("--out", out, "output file")->required();
     exp->add_option("--prewarp-hz", prewarp_hz, "Tustin prewarping frequency in Hz (default: none)")
         ->check(CLI::NonNegativeNumber);
-    exp->footer(kExitStatusHelp);
+    exp->footer(spec_format_help() + "\n" + kExitStatusHelp);
 
     CLI::App* rep = app.add_subcommand("report", "the design result plus data files, figures (gnuplot, if installed) "
                                                  "and a Markdown report in DIR; progress on stderr");
     rep->add_option("spec", spec_path, "design spec (JSON)")->required();
     rep->add_option("--out", out, "output directory (created)")->required();
-    rep->footer(kExitStatusHelp);
+    rep->footer(footer);
 
     if (const char* sub = subcommand_word(argc, argv)) {
         const std::string s = sub;

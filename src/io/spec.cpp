@@ -1,5 +1,6 @@
 #include "io/spec.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -21,6 +22,47 @@ static_assert(NLOHMANN_JSON_VERSION_MAJOR > 3 || (NLOHMANN_JSON_VERSION_MAJOR ==
               "nlohmann-json >= 3.10 needed: its destructor does not recurse on deeply nested values");
 
 namespace dobshape::io {
+
+const std::vector<SpecField>& spec_fields() {
+    // The parser's allowed fields (only_fields, parse_system_at) come from this table.
+    static const std::vector<SpecField> fields = {
+        {"spec", "plant", "<system>", "required", "the plant G, continuous or discrete (with \"Ts\"); at most 100 states and 32 inputs/outputs"},
+        {"spec", "W1", "<system>", "identity (nu x nu)",
+         "input weight (pre-compensator) of G_s = W2 G W1; minimum phase; a SISO weight on a MIMO plant is repeated on the diagonal; integral action: W1 = k (s + a)/s"},
+        {"spec", "W2", "<system>", "identity (ny x ny)", "output weight (post-compensator); minimum phase; SISO repeated on the diagonal as W1"},
+        {"spec", "gamma_factor", "number", "1.1", "gamma = gamma_factor * gamma_min (step 4 of the method); >= 1 (1: the optimal controller), <= 1000"},
+        {"spec", "sample_rate_hz", "number", "none (a discrete spec: 1/Ts)",
+         "rate of the digital implementation in Hz, within [0.001, 1e9]: needed by export, marks Nyquist in report; in a discrete spec it must equal 1/Ts"},
+        {"spec", "name", "string", "none", "a label for the design; not used by it"},
+        {"spec", "comment", "string", "none", "free text; not used by the design"},
+        {"system", "tf", "object {num, den, Ts}", "one of tf, zpk, ss, tf_matrix", "SISO transfer function num(s)/den(s) (or in z with \"Ts\")"},
+        {"system", "zpk", "object {z, p, k, Ts}", "one of tf, zpk, ss, tf_matrix", "SISO zeros, poles and gain: k prod(s - z_i) / prod(s - p_i)"},
+        {"system", "ss", "object {A, B, C, D, Ts}", "one of tf, zpk, ss, tf_matrix", "state space dx/dt = A x + B u, y = C x + D u (x[k+1] = A x[k] + B u[k] with \"Ts\")"},
+        {"system", "tf_matrix", "array of rows", "one of tf, zpk, ss, tf_matrix",
+         "MIMO: rows (outputs) of SISO entries (inputs), each {\"num\", \"den\"} or any SISO <system>; realized minimally"},
+        {"tf", "num", "array of numbers", "required", "numerator coefficients, highest power first; all zero: the zero system"},
+        {"tf", "den", "array of numbers", "required", "denominator coefficients, highest power first; den[0] != 0, degree >= that of num (proper)"},
+        {"tf", "Ts", "number", "none (continuous)",
+         "sample time in seconds, within [1e-9, 1000]: a discrete system in z; all systems of a spec share one Ts (a static gain may omit it)"},
+        {"zpk", "z", "array of roots", "[] (no zeros)", "zeros; a root is a number or [re, im]; at most as many as poles"},
+        {"zpk", "p", "array of roots", "required", "poles; a root is a number or [re, im]"},
+        {"zpk", "k", "number", "required", "gain k (0: the zero system)"},
+        {"zpk", "Ts", "number", "none (continuous)", "sample time in seconds, as for tf"},
+        {"ss", "A", "array of rows", "required", "n x n; [] for a static gain"},
+        {"ss", "B", "array of rows", "required", "n x nu ([] when A is [])"},
+        {"ss", "C", "array of rows", "required", "ny x n (rows [] when A is [])"},
+        {"ss", "D", "array of rows", "required", "ny x nu, at least 1 x 1"},
+        {"ss", "Ts", "number", "none (continuous)", "sample time in seconds, as for tf"},
+    };
+    return fields;
+}
+
+std::vector<std::string> spec_field_names(std::string_view object) {
+    std::vector<std::string> names;
+    for (const SpecField& f : spec_fields())
+        if (object == f.object) names.emplace_back(f.name);
+    return names;
+}
 
 namespace {
 
@@ -85,13 +127,15 @@ const json& object_field(const json& obj, const char* key, const std::string& pa
     return *it;
 }
 
-void only_fields(const json& obj, std::initializer_list<const char*> allowed, const std::string& path) {
+/// Refuses a field of \p obj that spec_fields() does not list for \p object.
+void only_fields(const json& obj, std::string_view object, const std::string& path) {
+    const std::vector<std::string> allowed = spec_field_names(object);
     for (auto it = obj.begin(); it != obj.end(); ++it) {
         bool ok = false;
-        for (const char* a : allowed) ok = ok || it.key() == a;
+        for (const std::string& a : allowed) ok = ok || it.key() == a;
         if (!ok) {
             std::string list;
-            for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string("\"") + a + "\"";
+            for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + std::string("\"") + a + "\"";
             fail(path, "unknown field " + key_quoted(it.key()) + " (allowed: " + list + ")");
         }
     }
@@ -238,7 +282,7 @@ int unify_sample_time(const std::vector<std::pair<SystemSpec*, std::string>>& sy
 
 StateSpace parse_tf(const json& j, const std::string& path) {
     if (!j.is_object()) fail(path, std::string("expected an object {\"num\", \"den\"}, got ") + type_name(j));
-    only_fields(j, {"num", "den", "Ts"}, path);
+    only_fields(j, "tf", path);
     const Poly num = number_array(object_field(j, "num", path), path + ".num", false);
     const Poly den = number_array(object_field(j, "den", path), path + ".den", false);
     if (den.front() == 0.0) fail(path + ".den[0]", "leading coefficient must be nonzero");
@@ -260,7 +304,7 @@ StateSpace parse_tf(const json& j, const std::string& path) {
 
 StateSpace parse_zpk(const json& j, const std::string& path) {
     if (!j.is_object()) fail(path, std::string("expected an object {\"z\", \"p\", \"k\"}, got ") + type_name(j));
-    only_fields(j, {"z", "p", "k", "Ts"}, path);
+    only_fields(j, "zpk", path);
     std::vector<cd> z = j.contains("z") ? root_array(j["z"], path + ".z") : std::vector<cd>{};
     std::vector<cd> p = root_array(object_field(j, "p", path), path + ".p");
     const double k = coefficient(object_field(j, "k", path), path + ".k");
@@ -276,7 +320,7 @@ StateSpace parse_zpk(const json& j, const std::string& path) {
 
 StateSpace parse_ss(const json& j, const std::string& path) {
     if (!j.is_object()) fail(path, std::string("expected an object {\"A\", \"B\", \"C\", \"D\"}, got ") + type_name(j));
-    only_fields(j, {"A", "B", "C", "D", "Ts"}, path);
+    only_fields(j, "ss", path);
     using limits::kMaxChannels, limits::kMaxStates;
     MatrixXd A = matrix(object_field(j, "A", path), path + ".A", kMaxStates, kMaxStates);
     MatrixXd B = matrix(object_field(j, "B", path), path + ".B", kMaxStates, kMaxChannels);
@@ -410,6 +454,9 @@ SystemSpec parse_system_at(const json& j, const std::string& path, int nesting) 
     if (j.size() != 1)
         fail(path, "expected exactly one of \"tf\", \"zpk\", \"ss\", \"tf_matrix\", got " + std::to_string(j.size()) + " fields");
     const std::string key = j.begin().key();
+    const std::vector<std::string> forms = spec_field_names("system");  // the documented forms
+    if (std::find(forms.begin(), forms.end(), key) == forms.end())
+        fail(path, "unknown system form " + key_quoted(key) + " (expected \"tf\", \"zpk\", \"ss\" or \"tf_matrix\")");
     const json& v = j.begin().value();
     const std::string p = path + "." + path_key(key);
     SystemSpec s;
@@ -428,7 +475,7 @@ SystemSpec parse_system(const json& j, const std::string& path) { return parse_s
 
 DesignSpec parse_spec(const json& j) {
     if (!j.is_object()) fail("spec", std::string("expected a JSON object, got ") + type_name(j));
-    only_fields(j, {"plant", "W1", "W2", "gamma_factor", "sample_rate_hz", "name", "comment"}, "spec");
+    only_fields(j, "spec", "spec");
     if (j.contains("name") && !j["name"].is_string()) fail("name", "expected a string");
     if (j.contains("comment") && !j["comment"].is_string()) fail("comment", "expected a string");
     DesignSpec d;

@@ -42,6 +42,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -86,6 +87,24 @@ inline constexpr double kMaxSampleRateHz = 1e9;
 inline constexpr double kMinSampleTimeS = 1.0 / kMaxSampleRateHz;
 inline constexpr double kMaxSampleTimeS = 1.0 / kMinSampleRateHz;
 }  // namespace limits
+
+/// One field of the spec format: the object it belongs to, its JSON type, its default and its
+/// meaning. The parser takes its lists of allowed fields from this table (an unknown field is
+/// refused with the allowed ones listed), and `dobshape --help` and the README print it, so the
+/// documented format is the accepted one (tests/test_cli.cpp checks --help against it).
+struct SpecField {
+    const char* object;         ///< "spec" (top level), "system" (the one key of a `<system>`), "tf", "zpk" or "ss"
+    const char* name;           ///< the JSON key
+    const char* type;           ///< its JSON type
+    const char* default_value;  ///< "required", or what an omitted field means
+    const char* meaning;        ///< one sentence
+};
+
+/// Every field the spec parser accepts, grouped by object, in the order of the documentation.
+const std::vector<SpecField>& spec_fields();
+
+/// The names of the fields of one object of spec_fields() ("spec", "system", "tf", "zpk", "ss").
+std::vector<std::string> spec_field_names(std::string_view object);
 
 /// A parsed `<system>`: its realization and, for SISO inputs, whether it was given as a
 /// transfer function / zpk (kept for the report only).
