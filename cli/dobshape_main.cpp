@@ -80,8 +80,12 @@ std::string spec_format_help() {
         h += std::string("  ") + t[1] + ":\n";
         for (const io::SpecField& f : io::spec_fields()) {
             if (std::string(f.object) != t[0]) continue;
-            const std::string def = std::string(f.object) == "system" ? "" : std::string("default: ") + f.default_value;
-            h += "    " + pad(f.name, 16) + pad(f.type, 26) + def + "\n" + wrap(f.meaning, "        ");
+            const std::string def = std::string(f.object) == "system"      ? ""
+                                    : std::string(f.default_value) == "required" ? "required"
+                                                                                 : std::string("default: ") + f.default_value;
+            std::string line = "    " + pad(f.name, 16) + pad(f.type, 26) + def;
+            while (line.back() == ' ') line.pop_back();
+            h += line + "\n" + wrap(f.meaning, "        ");
         }
     }
     h += "  Coefficients, roots and matrix entries are zero or of magnitude within [1e-150, 1e150].\n";

@@ -530,7 +530,7 @@ std::string hz_axis(const FrequencyGrid& g, std::pair<double, double> yr) {
     if (g.nyquist_shown)
         s << "set arrow 9 from " << hz(g.nyquist) << ", graph 0 to " << hz(g.nyquist) << ", graph 1 nohead ls 5\n"
           << "set label 9 " << gnuplot_quote("Nyquist " + sig(hz(g.nyquist), 3) + " Hz") << " at " << hz(g.nyquist)
-          << ", graph 0.04 right offset -0.5,0\n";
+          << ", graph 0.3 rotate by 90 offset -0.8,0\n";
     return s.str();
 }
 
@@ -714,8 +714,9 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
           << "set title 'Q-filter of the DOB, Q = -K G (1 - K G)^{-1} (Eq. 10)'\n";
         if (std::isfinite(q_cut))
             f << "set label 1 " << gnuplot_quote("-3 dB at " + sig(hz(q_cut), 3) + " Hz") << " at " << hz(q_cut) << ","
-              << db(q0_abs / std::sqrt(2.0)) << " point pt 7 ps 1 offset 1,0.6\n";
-        f << "set label 2 " << gnuplot_quote("|Q(0)| = " + sig(db(q0_abs), 3) + " dB") << " at graph 0.03, graph 0.93\n"
+              << db(q0_abs / std::sqrt(2.0)) << " point pt 7 ps 1 right offset -1,-1.2\n";
+        f << "set label 2 " << gnuplot_quote("|Q(0)| = " + sig(db(q0_abs), 3) + " dB") << " at graph 0.03, first "
+          << db(q0_abs) + 3.0 << "\n"
           << "plot 0 w l lc rgb '#404040' lw 0.8 notitle, d.'q.dat' u ($1/(2*pi)):2 w l ls 1 t '|Q| (Eq. 10)'";
         figs.push_back({"q", f.str(),
                         "Gain of the Q-filter: the DOB cancels a disturbance where |Q| is near 0 dB and leaves it alone "
@@ -835,7 +836,11 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
         md << "| peak of the sensitivity, sigma_max(S) [dB] | " << sig(db(s_peak.norm)) << " at "
            << sig(hz(s_peak.peak_frequency)) << " Hz |\n";
     if (t_peak.ok) md << "| peak of T = I - S [dB] | " << sig(db(t_peak.norm)) << " |\n";
-    for (std::size_t i = 0; i < wc.size(); ++i) md << "| loop G K crosses 0 dB [Hz] | " << sig(hz(wc[i])) << " |\n";
+    if (!wc.empty()) {
+        md << "| loop G K crosses 0 dB (sigma_max) [Hz] | ";
+        for (std::size_t i = 0; i < wc.size(); ++i) md << (i ? ", " : "") << sig(hz(wc[i]));
+        md << " |\n";
+    }
     if (run.Q_min) {
         const nlohmann::json& rd = result["q_relative_degree"];
         md << "| Q order (minimal) / relative degree | " << result["q_order"].get<long>() << " / "
@@ -863,6 +868,7 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
        << "factors smaller than 1/" << sig(run.achieved.norm, 3) << " = " << sig(1.0 / run.achieved.norm, 3)
        << " (Eq. (4) norm achieved; Proposition 1).\n";
     if (siso) {
+        const double s0r = S0(0, 0).real();  // S(0) of a real SISO loop is real
         const double removed = 1.0 - s0_max;
         if (integral)
             md << "- **Constant disturbances.** Q(0) = 1 and S(0) = 0: the loop has integral action (a pole of K G at s = 0), "
@@ -871,18 +877,25 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
             md << "- **Constant disturbances.** |Q(0)| = " << sig(q0_abs, 2) << ": the DOB removes " << percent(q0.real())
                << " of a constant disturbance (S(0) = 1 - Q(0) = " << sig(s0_max, 2) << " remains); integral action in W1 "
                << "(W1 = k (s + a)/s) gives Q(0) = 1.\n";
+        else if (removed > 0.0 && s0r < 0.0)
+            md << "- **Constant disturbances.** S(0) = 1 - Q(0) = " << sig(s0r, 2) << ": a constant output disturbance is "
+               << "over-compensated (Q(0) > 1); " << percent(s0_max) << " of it remains, with the opposite sign; integral "
+               << "action in W1 (W1 = k (s + a)/s) gives Q(0) = 1 and removes all of it.\n";
         else if (removed > 0.0)
-            md << "- **Constant disturbances.** S(0) = " << sig(s0_max, 2) << ": " << percent(removed)
+            md << "- **Constant disturbances.** S(0) = " << sig(s0r, 2) << ": " << percent(removed)
                << " of a constant output disturbance is removed; integral action in W1 (W1 = k (s + a)/s) removes all of it.\n";
         else
             md << "- **Constant disturbances.** abs(S(0)) = " << sig(s0_max, 2)
                << " >= 1: a constant output disturbance is not reduced; integral action in W1 (W1 = k (s + a)/s) would remove it.\n";
     } else {
-        md << "- **Constant disturbances.** sigma(S(0)) between " << sig(s0_min, 2) << " and " << sig(s0_max, 2) << ": "
-           << (integral ? "the loop has integral action, and a constant output disturbance is removed completely in every "
-                          "direction.\n"
-                        : "a constant output disturbance is reduced to between " + percent(s0_min) + " and " +
-                              percent(s0_max) + " of its size, depending on its direction.\n");
+        if (integral)
+            md << "- **Constant disturbances.** S(0) = 0 (its singular values are at most " << sci(s0_max)
+               << ", rounding): the loop has integral action, and a constant output disturbance is removed completely in "
+                  "every direction.\n";
+        else
+            md << "- **Constant disturbances.** sigma(S(0)) between " << sig(s0_min, 2) << " and " << sig(s0_max, 2)
+               << ": a constant output disturbance is reduced to between " << percent(s0_min) << " and " << percent(s0_max)
+               << " of its size, depending on its direction.\n";
     }
     if (s_peak.ok) {
         const double ms = s_peak.norm;
@@ -902,7 +915,10 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
     if (run.Q_min && std::isfinite(q_cut)) {
         const nlohmann::json& rd = result["q_relative_degree"];
         md << "- **Where the DOB acts.** Below about " << sig(hz(q_cut), 3) << " Hz (the -3 dB point of Q); above it Q rolls off";
-        if (rd.is_number()) md << " at " << 20 * rd.get<long>() << " dB/decade asymptotically (relative degree " << rd.get<long>() << ")";
+        if (rd.is_number() && !discrete)
+            md << " at " << 20 * rd.get<long>() << " dB/decade asymptotically (relative degree " << rd.get<long>() << ")";
+        else if (rd.is_number())
+            md << " (relative degree " << rd.get<long>() << " in z: its response starts " << rd.get<long>() << " sample(s) late)";
         md << ", and since T = 1 - S = Q, sensor noise above the cut-off is attenuated by the same amount.\n";
     }
     if (spec.sample_rate_hz && !discrete) {
