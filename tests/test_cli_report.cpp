@@ -19,6 +19,7 @@
 #include "analysis/hinf_norm.hpp"
 #include "io/spec.hpp"
 #include "lti/interconnect.hpp"
+#include "synthesis/loop_shaping.hpp"
 
 using namespace dobshape;
 using json = nlohmann::json;

@@ -722,6 +722,8 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
                         "Gain of the Q-filter: the DOB cancels a disturbance where |Q| is near 0 dB and leaves it alone "
                         "where |Q| is small; the -3 dB cut-off is marked."});
     }
+    // S(0) = 0 exactly with integral action: the computed value is rounding
+    const std::string final_text = run.loop_integrators > 0 ? std::string("0") : sig(step.final_value, 3);
     {
         double ymin = 0.0, ymax = 1.0;
         for (const auto& y : step.y)
@@ -735,7 +737,7 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
           << "set title 'Unit step output disturbance on output 1 at t = 0: the output y(t)"
           << (discrete ? " (discrete loop at Ts)" : "") << "'\n"
           << "plot 0 w l lc rgb '#404040' lw 0.8 notitle, " << step.final_value << " w l ls 5 t "
-          << gnuplot_quote("final value " + sig(step.final_value, 3)) << ", d.'step_disturbance.dat' u ($1*" << t_scale
+          << gnuplot_quote("final value S(0) = " + final_text) << ", d.'step_disturbance.dat' u ($1*" << t_scale
           << "):2 w l ls 1 t 'y_1'";
         for (Index i = 1; i < G.ny(); ++i)
             f << ", '' u ($1*" << t_scale << "):" << i + 2 << " w l ls " << (i % 3) + 2 << " t 'y_{" << i + 1 << "}'";
@@ -944,7 +946,7 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
     md << "## Step disturbance\n\n"
        << "A unit step disturbance is added to output 1 at t = 0" << (discrete ? "; the discrete loop at its own Ts." : "; the continuous loop, sampled exactly at " + std::to_string(step.t.size()) + " points.")
        << " Output 1 peaks at " << sig(step.peak, 3) << " (t = " << sig(step.peak_t, 3) << " s) and tends to "
-       << sig(step.final_value, 3) << " = S(0)";
+       << final_text << " = S(0)" << (run.loop_integrators > 0 ? " (integral action)" : "");
     if (step.settled) md << ", within 2 % of it after " << sig(step.settle_t, 3) << " s";
     else md << "; it has not settled within 2 % in the " << sig(step.t.back(), 3) << " s shown";
     md << ".";
