@@ -154,7 +154,7 @@ TEST_CASE("--help and the README list every field of a printed design result; th
     CHECK(help_names == output_names(cli_stdout("--help", dir, "help")));
     REQUIRE(help_names.size() > 10);
     // a continuous SISO design with Q, a discrete one, a MIMO one: together every field of to_json()
-    for (const std::string spec : {kSrc + "/paper_repro/paper_spec.json", kSrc + "/examples/discrete_servo.json",
+    for (const std::string& spec : {kSrc + "/paper_repro/paper_spec.json", kSrc + "/examples/discrete_servo.json",
                                    kSrc + "/examples/mimo_integral_unstable.json"}) {
         const json out = json::parse(cli_stdout("design '" + spec + "'", dir, "design"));
         for (const auto& [key, value] : out.items()) {
@@ -176,7 +176,7 @@ TEST_CASE("dobshape report: sections, plain-words reading and numbers agree with
     std::ofstream(unstable) << R"({"plant": {"zpk": {"p": [1, -20], "k": 40}}, "W1": {"tf": {"num": [4], "den": [1]}},
                                    "sample_rate_hz": 2000})";
     const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
-    for (const std::string spec : {kSrc + "/paper_repro/paper_spec.json", unstable, kSrc + "/examples/discrete_servo.json",
+    for (const std::string& spec : {kSrc + "/paper_repro/paper_spec.json", unstable, kSrc + "/examples/discrete_servo.json",
                                    kSrc + "/examples/mimo_integral_unstable.json",
                                    kSrc + "/examples/integral_disturbance_process.json"}) {
         INFO(spec);
@@ -194,8 +194,20 @@ TEST_CASE("dobshape report: sections, plain-words reading and numbers agree with
         CHECK(md.find("**u = K y**") != std::string::npos);
         CHECK(md.find("(a) inner loop:") != std::string::npos);
         CHECK(md.find("(b) classical DOB") != std::string::npos);
-        // numbers formatted for a reader: no run of 6 or more significant digits
-        CHECK_FALSE(std::regex_search(md, std::regex(R"([0-9]\.[0-9]{5,}|[1-9][0-9]{5,}\.[0-9])")));
+        // numbers formatted for a reader: none with 6 or more significant digits (%.6g walls)
+        {
+            const std::regex number(R"([0-9]+(\.[0-9]+)?)");
+            for (auto it = std::sregex_iterator(md.begin(), md.end(), number); it != std::sregex_iterator(); ++it) {
+                std::string digits;
+                for (char c : it->str())
+                    if (c != '.' && !(digits.empty() && c == '0')) digits += c;
+                // an integer's trailing zeros are not significant (125700 is 1.257e5 to 4 digits)
+                if (it->str().find('.') == std::string::npos)
+                    while (!digits.empty() && digits.back() == '0') digits.pop_back();
+                INFO(it->str());
+                CHECK(digits.size() < 6);
+            }
+        }
         // the table agrees with result.json to its 4 printed digits
         CHECK(table_value(md, "gamma_min (Eq. 5)") == Approx(res["gamma_min"].get<double>()).epsilon(k4Digits));
         CHECK(table_value(md, "eps_max = 1/gamma_min") == Approx(res["eps_max"].get<double>()).epsilon(k4Digits));
