@@ -115,7 +115,7 @@ const std::vector<OutputField>& output_fields() {
         {"feedback_convention", "\"positive: u = K y\" (connect K with positive feedback; in a negative-feedback tool use -K)"},
         {"gamma_factor, gamma_min, gamma", "the spec's factor, gamma_min = 1/eps_max (Eq. 5) and gamma = factor * gamma_min"},
         {"eps_max", "maximum stability margin of G_s = W2 G W1 (Eq. 5); > 0.25 is the usual guideline for a good loop shape"},
-        {"achieved_norm", "the Eq. (4) norm ||[I; K_inf](I - G_s K_inf)^-1 M^-1|| of the shaped loop, <= gamma; 1/achieved_norm is the robustness margin"},
+        {"achieved_norm", "the Eq. (4) norm ||[K_inf; I](I - G_s K_inf)^-1 M^-1|| of the shaped loop, <= gamma; 1/achieved_norm is the robustness margin"},
         {"achieved_norm_upper, achieved_norm_lower", "certified bounds of that norm"},
         {"achieved_norm_peak_rad_s", "frequency of its peak [rad/s]"},
         {"shaped_plant_order", "states of G_s = W2 G W1"},

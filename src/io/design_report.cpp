@@ -765,7 +765,7 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
         std::ostringstream f;
         f.precision(10);
         f << "set xlabel 'time [" << bfiles.t_unit << "]'\nset ylabel 'output y'\nset key top right\n"
-          << "set autoscale y\nset offsets 0,0,graph 0.06,graph 0.06\n"
+          << "set xrange [0:" << step.t.back() * bfiles.t_scale << "]\nset autoscale y\nset offsets 0,0,graph 0.06,graph 0.06\n"
           << "set title 'Classical DOB baseline: unit step output disturbance, both DOB loops alone'\n"
           << "plot 0 w l lc rgb '#404040' lw 0.8 notitle, d.'baseline_step.dat' u ($1*" << bfiles.t_scale
           << "):2 w l ls 1 t 'loop-shaping DOB', '' u ($1*" << bfiles.t_scale << "):3 w l ls 2 t 'classical DOB'";
@@ -876,7 +876,9 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
             md << "- **Constant disturbances.** Q(0) = 1 and S(0) = 0: the loop has integral action (a pole of K G at s = 0), "
                   "so a constant output disturbance is removed completely.\n";
         else if (run.Q_min && q0.real() > 0.0 && std::abs(q0.imag()) <= 1e-9 * q0_abs && q0.real() < 1.0)
-            md << "- **Constant disturbances.** |Q(0)| = " << sig(q0_abs, 2) << ": the DOB removes " << percent(q0.real())
+            // near 1, two digits would round to "1.0" and "100 %": then the part that remains is stated
+            md << "- **Constant disturbances.** |Q(0)| = " << sig(q0_abs, q0.real() > 0.99 ? 4 : 2) << ": the DOB removes "
+               << (q0.real() > 0.99 ? "all but " + percent(1.0 - q0.real()) : percent(q0.real()))
                << " of a constant disturbance (S(0) = 1 - Q(0) = " << sig(s0_max, 2) << " remains); integral action in W1 "
                << "(W1 = k (s + a)/s) gives Q(0) = 1.\n";
         else if (removed > 0.0 && s0r < 0.0)
