@@ -83,11 +83,10 @@ def headline(ledger):
         parts.append("%s **%s** against the paper's %s: %s" % (label, ", ".join(ours), paper_text(first), " / ".join(verdicts)))
     line1 = "- **Paper against ours.** " + "; ".join(parts) + " (ledger `" + "`, `".join(
         i for _, ids in HEADLINE_ROWS for i, _ in ids) + "`; (a), (b): the two readings of Fig. 3)."
-    # as the summary table: the paper's claims from the printed data; forensics (measured
-    # hypotheses) and the reconstructed design (ours) are not claims of the paper
-    hyp = ("forensics_", "recon_")
-    paper = [r for r in ledger["claims"] if r.get("kind", "paper") == "paper" and not r["id"].startswith(hyp)]
-    inv = [r for r in ledger["claims"] if r.get("kind") == "invariant" and not r["id"].startswith(hyp)]
+    # as the summary table: only rows of kind "paper" are the paper's claims; forensics
+    # (measured hypotheses), the reconstructed design (ours), inputs and the calibration are not
+    paper = [r for r in ledger["claims"] if r.get("kind", "paper") == "paper"]
+    inv = [r for r in ledger["claims"] if r.get("kind") == "invariant"]
     n_rep = sum(1 for r in paper if r["verdict"] in PASS_WORDS)
     n_inv = sum(1 for r in inv if r["verdict"] in PASS_WORDS)
     line2 = ("- **In all.** %d of the paper's %d checkable claims reproduce from its printed data, %d do not; "
