@@ -17,7 +17,8 @@ set xrange [10:3000]
 # upper bounds more than three decades below a sweep's peak are valid but not minimized
 # (MuOptions::upper_floor_rel = 1e-3), so the plot starts at 1e-3
 set yrange [1e-3:30]
-set key below maxrows 4 font ",9" width -2
+set bmargin at screen 0.21
+set key at screen 0.5,0.065 center center maxrows 4 font ",9" width -2
 set title "Fig. 9: SSV for robust stability (real {/Symbol w}_n ± 15 %, {/Symbol z} ± 5 %)"
 set label 1 sprintf("with DOB (b): peak %.3f (lower %.3f) at %.2f Hz\nwith DOB (a): peak %.3f (lower %.3f) at %.2f Hz\nwithout DOB: peak %.3f (lower %.3f) at %.2f Hz\n{/*0.9 all above 1: not robustly stable (paper: {/Symbol m} < 1 with the DOB)}", \
     dob_up, dob_lo, dob_f_up, inner_up, inner_lo, inner_f_up, nodob_up, nodob_lo, nodob_f_up) at 95, 12 left font ",9"

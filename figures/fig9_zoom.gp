@@ -19,7 +19,8 @@ set xlabel "frequency [Hz]"
 set ylabel "{/Symbol m} (real parametric uncertainty)"
 set xrange [xlo:xhi]
 set yrange [0:ytop]
-set key below maxrows 3 font ",9" width -2
+set bmargin at screen 0.21
+set key at screen 0.5,0.065 center center maxrows 3 font ",9" width -2
 set title "Fig. 9 zoomed around the lightly damped mode (linear axes, ours)"
 set samples 2
 set label 1 sprintf("(b) %.3f at %.2f Hz", dob_up, dob_f_up) at dob_f_up, dob_up offset 0.8,0.6 left font ",9" tc rgb "#0b4f9c"
