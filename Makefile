@@ -115,12 +115,14 @@ clean:
 
 # --- docs: the walkthrough ---
 # make docs        the Doxygen walkthrough: build/docs/html/index.html (warnings are errors).
-#                  Pages: docs/pages/*.md, expanded by docs/build_pages.py (ledger tables from
-#                  build/ledger.json, figures from build/figures); MathJax from libjs-mathjax,
-#                  linked into the html folder so the pages work offline.
+#                  Pages: docs/pages/*.md, expanded by docs/build_pages.py (ledger tables, boxes
+#                  and numbers from build/ledger.json and build/data, figures from build/figures,
+#                  the side tree in reading order through a generated layout file; it fails on a
+#                  "not reproduced" row without a reason); block diagrams by graphviz (\dot);
+#                  MathJax from libjs-mathjax, linked into the html folder so the pages work offline.
 # make docs-check  renders the pages in headless Chromium (Debian package chromium; part of
-#                  make test), screenshots them into build/docs/screenshots, and fails if a figure
-#                  is missing or an equation is not typeset.
+#                  make test), screenshots every page whole (its height measured in Chromium) into
+#                  build/docs/screenshots, and fails if a figure is missing or an equation is not typeset.
 DOCS     := $(BUILD)/docs
 MATHJAX  ?= /usr/share/javascript/mathjax
 CHROMIUM ?= chromium
@@ -128,24 +130,28 @@ CHROMIUM ?= chromium
 
 docs: figures
 	rm -rf $(DOCS)/pages $(DOCS)/html
-	python3 docs/build_pages.py --pages docs/pages --ledger $(BUILD)/ledger.json --figures $(FIGDIR) --out $(DOCS)/pages
+	mkdir -p $(DOCS)/pages
+	doxygen -l $(DOCS)/pages/DoxygenLayout.default.xml >/dev/null
+	python3 docs/build_pages.py --pages docs/pages --ledger $(BUILD)/ledger.json --figures $(FIGDIR) --data $(DATA) \
+	  --out $(DOCS)/pages --layout-in $(DOCS)/pages/DoxygenLayout.default.xml
 	( cat docs/Doxyfile; \
 	  echo "OUTPUT_DIRECTORY = $(DOCS)"; \
 	  echo "INPUT = $(DOCS)/pages src paper_repro/lib"; \
 	  echo "USE_MDFILE_AS_MAINPAGE = $(DOCS)/pages/index.md"; \
+	  echo "LAYOUT_FILE = $(DOCS)/pages/DoxygenLayout.xml"; \
 	  echo "IMAGE_PATH = $(FIGDIR)" ) | doxygen -
 	@test -f $(MATHJAX)/MathJax.js || { echo "docs: $(MATHJAX)/MathJax.js missing (apt-get install libjs-mathjax)"; exit 1; }
 	ln -sfn $(MATHJAX) $(DOCS)/html/mathjax
 	@echo "docs: wrote $(DOCS)/html/index.html"
 
-# make readme: regenerate the summary table in README.md from the ledger (committed on purpose:
-# the README shows it); make readme-check fails when the committed table is out of date.
+# make readme: regenerate the headline (from build/ledger.json) and the summary table in README.md
+# (committed on purpose: the README shows them); make readme-check fails when either is out of date.
 .PHONY: readme readme-check
 readme: docs
-	python3 docs/update_readme.py --summary $(DOCS)/pages/summary.md.txt --readme README.md
+	python3 docs/update_readme.py --ledger $(BUILD)/ledger.json --summary $(DOCS)/pages/summary.md.txt --readme README.md
 
 readme-check: docs
-	python3 docs/update_readme.py --summary $(DOCS)/pages/summary.md.txt --readme README.md --check
+	python3 docs/update_readme.py --ledger $(BUILD)/ledger.json --summary $(DOCS)/pages/summary.md.txt --readme README.md --check
 
 docs-check: docs
 	python3 docs/check_docs.py --html $(DOCS)/html --pages $(DOCS)/pages --shots $(DOCS)/screenshots --chromium $(CHROMIUM)

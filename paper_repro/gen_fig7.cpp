@@ -132,6 +132,69 @@ int main(int argc, char** argv) {
             b += line;
         }
         ctx.write_data("fig7b.dat", b);
+
+        // Fig. 7(b) envelopes: running max |y - r| from the window start, at the full 40 kHz rate
+        // (written every 20th sample); the last value of each is the ledger's error.
+        {
+            const std::vector<const SimulationRecord*> recs{&sd[0], &sd[1], &sd[2], &ct[0], &ct[2]};
+            std::vector<double> run(recs.size(), 0.0);
+            std::string env = "# Fig. 7(b): running max |y - r| [nm] from t = " + f(t_ss, 4) +
+                              " s (40 kHz, every 20th sample written)\n# t_s nodob dob_inner dob_classical "
+                              "nodob_continuous dob_classical_continuous\n";
+            double ct_sd_nodob = 0.0, ct_sd_classical = 0.0;  // max |e_sd - e_ct| in the window
+            for (Index k = 0; k < sc.steps; ++k) {
+                if (sd[0].t[static_cast<std::size_t>(k)] < t_ss) continue;
+                for (std::size_t i = 0; i < recs.size(); ++i)
+                    run[i] = std::max(run[i], std::abs(recs[i]->y(0, k) - recs[i]->r(0, k)));
+                ct_sd_nodob = std::max(ct_sd_nodob, std::abs(sd[0].y(0, k) - ct[0].y(0, k)));
+                ct_sd_classical = std::max(ct_sd_classical, std::abs(sd[2].y(0, k) - ct[2].y(0, k)));
+                if (k % 20 != 0 && k + 1 != sc.steps) continue;
+                char line[200];
+                std::snprintf(line, sizeof line, "%.6f %.6f %.6f %.6f %.6f %.6f\n", sd[0].t[static_cast<std::size_t>(k)],
+                              run[0] * 1e9, run[1] * 1e9, run[2] * 1e9, run[3] * 1e9, run[4] * 1e9);
+                env += line;
+            }
+            ctx.write_data("fig7b_envelope.dat", env);
+
+            // Fig. 7(a): do the curves lie on top of each other at the plot's scale? The figure
+            // says so when the largest difference over the run is below 1 % of the plotted range
+            // (0..160 nm: 1.6 nm, about the width of a line in the 900 px figure).
+            double d_ab = 0.0, d_0b = 0.0, y_lo = 0.0, y_hi = 0.0;
+            for (Index k = 0; k < sc.steps; ++k) {
+                d_ab = std::max(d_ab, std::abs(sd[1].y(0, k) - sd[2].y(0, k)));
+                d_0b = std::max(d_0b, std::abs(sd[0].y(0, k) - sd[2].y(0, k)));
+                for (const SimulationRecord* r : {&sd[0], &sd[1], &sd[2]}) {
+                    y_lo = std::min(y_lo, r->y(0, k));
+                    y_hi = std::max(y_hi, r->y(0, k));
+                }
+            }
+            const double overlap_thr = 0.01 * 160e-9;
+            auto overlap_text = [&](double d, const std::string& first, const std::string& bname) {
+                return d < overlap_thr ? first + " lies under " + bname + " (max difference " + f(d * 1e9, 2) + " nm)"
+                                       : first + " and " + bname + " differ by up to " + f(d * 1e9, 2) + " nm";
+            };
+            GnuplotVars v;
+            v.set("t_ss", t_ss)
+                .set("corner_hz", fc)
+                .set("err_nodob", err[0] * 1e9)
+                .set("err_inner", err[1] * 1e9)
+                .set("err_classical", err[2] * 1e9)
+                .set("err_nodob_ct", err_ct[0] * 1e9)
+                .set("err_classical_ct", err_ct[2] * 1e9)
+                .set("claim_dob_nm", kDobClaim * 1e9)
+                .set("claim_nodob_nm", kNoDobClaim * 1e9)
+                .set("steady_band_nm", kSteadyBand * 1e9)
+                .set("ct_vs_sd_nodob_nm", ct_sd_nodob * 1e9)
+                .set("ct_vs_sd_classical_nm", ct_sd_classical * 1e9)
+                .set("y_min_nm", y_lo * 1e9)
+                .set("y_max_nm", y_hi * 1e9)
+                .set("overlap_threshold_nm", overlap_thr * 1e9)
+                .set_text("overlap_ab_text", overlap_text(d_ab, "DOB (a)", "DOB (b)"))
+                .set_text("overlap_0b_text", overlap_text(d_0b, "without DOB", "DOB (b)"));
+            ctx.write_gp_vars("fig7_labels.gp", v);
+            std::printf("fig7a overlap: |y_a - y_b| <= %.3f nm, |y_0 - y_b| <= %.3f nm; window: |e_sd - e_ct| <= %.3f nm (no DOB), %.3f nm (b)\n",
+                        d_ab * 1e9, d_0b * 1e9, ct_sd_nodob * 1e9, ct_sd_classical * 1e9);
+        }
         ctx.write_data("fig7_summary.json",
                        nlohmann::json{{"corner_hz", fc},
                                       {"steady_state_from_s", t_ss},
@@ -145,40 +208,42 @@ int main(int argc, char** argv) {
         const double Ts = sampled_loop(LoopCase::Classical).sample_time();
         ctx.claims.add({"sample_rate_hz", "Sec. 4", "sample rate of the discrete controllers and the ZOH plant (an input)",
                         "Hz", kSampleRateHz, 1.0 / Ts, kSampleRateHz * 4 * std::numeric_limits<double>::epsilon(),
-                        "1/(1/40000) in floating point: a few ulps", Comparison::Within, "paper", "reproduced",
+                        "1/(1/40000) in floating point: a few ulps", Comparison::Within, "input", "input as printed",
                         "an input: Ts = 1/40 kHz for c2d of the plant (ZOH) and the controllers (residualize, Tustin)"});
         const std::string window = "max|y - r| for t >= " + f(t_ss, 4) +
                                    " s (after the disturbance-free step error stays below 0.1 nm), 10 s run, 40 kHz";
         ctx.claims.add({"track_err_nodob_nm", "Sec. 4, Fig. 7", "steady-state tracking error without DOB", "nm",
                         kNoDobClaim * 1e9, err[0] * 1e9, 0.5, "13 nm printed to the nanometre: half a unit",
-                        Comparison::Within, "paper", "reproduced",
+                        Comparison::Within, "calibrated", "calibrated",
                         "CALIBRATED, not a test: the disturbance spectrum is not given, so its corner f_c = " + f(fc, 4) +
                             " Hz was chosen (bisection) so that this error equals 13 nm; " + window +
                             ". Continuous-time loop on the same disturbance: " + f(err_ct[0] * 1e9) + " nm"});
-        const bool dob_ok_b = err[2] <= kDobClaim, dob_ok_a = err[1] <= kDobClaim;
         ctx.claims.add({"track_err_dob_nm", "Sec. 4, Fig. 7", "steady-state tracking error with DOB, reading (b) of Fig. 3",
                         "nm", kDobClaim * 1e9, err[2] * 1e9, 0.0, "a strict bound stated in the text (less than 1 nm)",
-                        Comparison::AtMost, "paper", dob_ok_b ? "reproduced" : "not reproduced",
+                        Comparison::AtMost, "paper", "not reproduced",
                         "the test: same disturbance as the calibrated no-DOB row; classical DOB (Fig. 1(b) structure) " +
                             f(err[2] * 1e9) + " nm, " + window + ". Continuous loop " + f(err_ct[2] * 1e9) +
-                            " nm; reading (a) " + f(err[1] * 1e9) + " nm"});
+                            " nm; reading (a) " + f(err[1] * 1e9) +
+                            " nm. Why: the Q of the printed weights has |Q(0)| < 1 (q_dc_gain_db: no integral action, "
+                            "forensics_q_dc_printed), so the DOB removes only part of the low-frequency disturbance"});
         ctx.claims.add({"track_err_dob_inner_nm", "Sec. 4, Fig. 7",
                         "steady-state tracking error with DOB, reading (a) of Fig. 3 (inner loop)", "nm", kDobClaim * 1e9,
                         err[1] * 1e9, 0.0, "a strict bound stated in the text (less than 1 nm)", Comparison::AtMost, "paper",
-                        dob_ok_a ? "reproduced" : "not reproduced",
+                        "not reproduced",
                         "reading (a): " + f(err[1] * 1e9) + " nm on the calibrated disturbance; continuous loop " +
-                            f(err_ct[1] * 1e9) + " nm"});
+                            f(err_ct[1] * 1e9) +
+                            " nm. Why: as track_err_dob_nm, |Q(0)| < 1 (forensics_q_dc_printed)"});
         for (std::size_t i = 0; i < cases.size(); ++i) {
             ctx.claims.add({"sd_loop_stable_" + to_string(cases[i]), "Sec. 4",
                             "max |eig| of the 40 kHz closed loop (ZOH plant, residualized+Tustin controller)", "", 1.0,
-                            rho[i], 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "reproduced",
+                            rho[i], 0.0, "strict stability: no tolerance", Comparison::AtMost, "invariant", "holds",
                             "max |eig| = " + f(rho[i], 9)});
             ctx.claims.add({"sd_vs_ct_" + to_string(cases[i]), "Sec. 4",
                             "max |y_sampled - y_continuous| over the 10 s run (same r, d held per sample)", "nm", 0.0,
                             agree[i] * 1e9, agree_tol[i] * 1e9,
                             "first-order sampling effect: half a sample of lag times the sensitivity peak (<= 2, the 6 dB "
                             "spec of Sec. 4) = 2 max_k|y[k+1]-y[k]| of the continuous run",
-                            Comparison::Within, "invariant", "reproduced",
+                            Comparison::Within, "invariant", "holds",
                             "agreement " + g(agree[i] * 1e9) + " nm vs bound " + g(agree_tol[i] * 1e9) + " nm"});
         }
     });

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "analysis/freqresp.hpp"
+#include "analysis/frequency_grid.hpp"
 #include "design.hpp"
 #include "generator.hpp"
 #include "lti/interconnect.hpp"
@@ -182,37 +183,37 @@ int main(int argc, char** argv) {
         const auto note = [&](double ours_printed, int d) { return "as-printed design: " + f(ours_printed, d); };
         ctx.claims.add({"recon_eps_max", src + "; Sec. 3", "eps_max(G_s) of the reconstructed weights", "", kPaperEpsMax,
                         rec.eps, 5e-4, "0.626 printed to three decimals: half a unit of the last digit",
-                        Comparison::AtLeast, "paper", "reproduced",
+                        Comparison::AtLeast, "reconstructed", "met",
                         "DOB channel " + f(r.dob.margin.eps_max) + ", feedback channel " + f(r.x.margin.eps_max) + "; " +
                             note(asp.eps, 4)});
         ctx.claims.add({"recon_ldob_dc_db", src + "; Sec. 3", "DC gain of L_DOB (20 log10)", "dB", 3.0, rec.ldob_dc_db, 0.5,
-                        "3 dB printed as an integer: half a unit", Comparison::Within, "paper", "reproduced",
+                        "3 dB printed as an integer: half a unit", Comparison::Within, "reconstructed", "met",
                         "imposed by the weight family; " + note(asp.ldob_dc_db, 2) + " dB"});
         ctx.claims.add({"recon_ldob_bandwidth_hz", src + "; Sec. 3", "-3 dB bandwidth of L_DOB", "Hz", 50.0,
-                        r.ldob_cutoff_hz, 5.0, "'50Hz' read to the tens digit: half a unit", Comparison::Within, "paper",
-                        "not reproduced", "the search targets the Q cut-off, not this bandwidth"});
+                        r.ldob_cutoff_hz, 5.0, "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed",
+                        "not met", "the search targets the Q cut-off, not this bandwidth"});
         ctx.claims.add({"recon_lx_crossover_hz", src + "; Sec. 3", "0 dB crossover of L_x", "Hz", 100.0, r.lx_crossover_hz,
-                        5.0, "'100Hz' read to two significant digits: half a unit", Comparison::Within, "paper",
-                        "reproduced", "imposed by the weight family (gain set at 100 Hz)"});
+                        5.0, "'100Hz' read to two significant digits: half a unit", Comparison::Within, "reconstructed",
+                        "met", "imposed by the weight family (gain set at 100 Hz)"});
         ctx.claims.add({"recon_q_dc_db", src + "; Fig. 5", "DC gain of the Q-filter", "dB", 0.0, rec.q_dc_db, 0.5,
-                        "'0dB' printed as an integer: half a unit", Comparison::Within, "paper", "not reproduced",
+                        "'0dB' printed as an integer: half a unit", Comparison::Within, "reconstructed", "not met",
                         note(asp.q_dc_db, 2) + " dB. With Q = -L/(1-L) and L(0) = K_DOB G_x(0) real and negative "
                         "(stabilizing), |Q(0)| = |L(0)|/(1+|L(0)|) < 1: 0 dB needs |L(0)| >> 1, i.e. integral action, "
                         "which a DC gain of 3 dB for L_DOB excludes"});
         ctx.claims.add({"recon_q_cutoff_hz", src + "; Fig. 5", "-3 dB cut-off of the Q-filter", "Hz", 50.0, rec.q_cut, 5.0,
-                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "paper", "reproduced",
+                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed", "met",
                         note(asp.q_cut, 1) + " Hz"});
         for (auto [id, v, va, rd] : {std::tuple{"recon_s_peak_db_a", rec.s_a, asp.s_a, "(a) inner loop"},
                                      std::tuple{"recon_s_peak_db_b", rec.s_b, asp.s_b, "(b) classical"}})
             ctx.claims.add({id, src + "; Fig. 8", std::string("peak of the output sensitivity, Fig. 3 reading ") + rd, "dB",
-                            4.0, v, 0.5, "'about 4dB' read as an integer: half a unit", Comparison::Within, "paper",
-                            "not reproduced", note(va, 2) + " dB"});
+                            4.0, v, 0.5, "'about 4dB' read as an integer: half a unit", Comparison::Within, "reconstructed",
+                            "not met", note(va, 2) + " dB"});
         for (auto [id, v, va, rd] : {std::tuple{"recon_rs_box_a", rec.box_a, asp.box_a, "(a) inner loop"},
                                      std::tuple{"recon_rs_box_b", rec.box_b, asp.box_b, "(b) classical"}})
             ctx.claims.add({id, src + "; Fig. 9",
                             std::string("max Re of the closed-loop poles over an 11x11 grid of wn +-15 %, zeta +-5 %, reading ") + rd,
                             "rad/s", 0.0, v, 0.0, "strict stability: no tolerance (a grid check, not mu)",
-                            Comparison::AtMost, "paper", "reproduced",
+                            Comparison::AtMost, "reconstructed", "met",
                             note(va, 4) + " rad/s (" + (va > 0.0 ? "unstable" : "stable") + " somewhere on the grid)"});
 
         // ------------------------------------------------------------ Fig. 7 conditions (40 kHz)
@@ -267,20 +268,24 @@ int main(int argc, char** argv) {
                     mu_rec_a.ray.k_max, mu_asp.sweep.peak_upper, mu_asp.sweep.peak_lower, mu_asp.ray.k_max);
 
         // ------------------------------------------------------------ figure data
-        std::vector<double> fq;
-        for (int i = 0; i <= 1200; ++i) fq.push_back(std::pow(10.0, -1.0 + 5.0 * i / 1200.0));  // 0.1 Hz .. 10 kHz
+        // 0.1 Hz .. 10 kHz: 1201 log points plus the lightly damped poles and zeros of every plotted
+        // Q and S (frequency_grid.hpp), and the resonance detail of before
+        const StateSpace Qp_ss = to_ss(q_printed_tf()), Qa_ss = q_filter(cs.Gx, pd.dob.K), Qr_ss = q_filter(cs.Gx, r.dob.K);
+        const StateSpace S_a0 = dob_output_sensitivity(cs.Gx, pd.x.K, nullptr, Fig3Reading::Classical),
+                         S_ab = dob_output_sensitivity(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical),
+                         S_r0 = dob_output_sensitivity(cs.Gx, r.x.K, nullptr, Fig3Reading::Classical),
+                         S_rb = dob_output_sensitivity(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical);
+        std::vector<double> fq = to_hz(frequency_grid({&Qp_ss, &Qa_ss, &Qr_ss, &S_a0, &S_ab, &S_r0, &S_rb},
+                                                      std::log10(two_pi * 0.1), std::log10(two_pi * 1e4), 1201));
         const double fres = PlantParameters{}.wn / two_pi;
         for (int i = 0; i <= 400; ++i) fq.push_back(fres * (0.8 + 0.4 * i / 400.0));  // resonance detail
         std::sort(fq.begin(), fq.end());
-        const auto qp = mag_db(to_ss(q_printed_tf()), fq), qa = mag_db(q_filter(cs.Gx, pd.dob.K), fq),
-                   qr = mag_db(q_filter(cs.Gx, r.dob.K), fq);
+        fq.erase(std::unique(fq.begin(), fq.end()), fq.end());
+        const auto qp = mag_db(Qp_ss, fq), qa = mag_db(Qa_ss, fq), qr = mag_db(Qr_ss, fq);
         std::string qd = "# f_Hz |Q| dB: printed Eq. (15), as-printed weights (ours), reconstructed weights (ours)\n";
         for (std::size_t i = 0; i < fq.size(); ++i) qd += sig(fq[i], 10) + " " + f(qp[i], 6) + " " + f(qa[i], 6) + " " + f(qr[i], 6) + "\n";
         ctx.write_data("recon_q.dat", qd);
-        const auto sa0 = mag_db(dob_output_sensitivity(cs.Gx, pd.x.K, nullptr, Fig3Reading::Classical), fq),
-                   sab = mag_db(dob_output_sensitivity(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical), fq),
-                   sr0 = mag_db(dob_output_sensitivity(cs.Gx, r.x.K, nullptr, Fig3Reading::Classical), fq),
-                   srb = mag_db(dob_output_sensitivity(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical), fq);
+        const auto sa0 = mag_db(S_a0, fq), sab = mag_db(S_ab, fq), sr0 = mag_db(S_r0, fq), srb = mag_db(S_rb, fq);
         std::string sd = "# f_Hz |S| dB (reading (b)): as printed without DOB, as printed with DOB, reconstructed without DOB, reconstructed with DOB\n";
         for (std::size_t i = 0; i < fq.size(); ++i)
             sd += sig(fq[i], 10) + " " + f(sa0[i], 6) + " " + f(sab[i], 6) + " " + f(sr0[i], 6) + " " + f(srb[i], 6) + "\n";
@@ -291,6 +296,41 @@ int main(int argc, char** argv) {
                   f((s_asp_b.y(0, k) - s_asp_b.r(0, k)) * 1e9, 5) + " " + f((s_rec_0.y(0, k) - s_rec_0.r(0, k)) * 1e9, 5) + " " +
                   f((s_rec_b.y(0, k) - s_rec_b.r(0, k)) * 1e9, 5) + "\n";
         ctx.write_data("recon_step.dat", st);
+        {
+            // running max |y - r| from the window start (full rate; every 40th sample written, as recon_step.dat)
+            std::vector<std::vector<double>> env;
+            for (const SimulationRecord* sr : {&s_asp_0, &s_asp_b, &s_rec_0, &s_rec_b}) env.push_back(running_max_error(*sr, t_ss));
+            std::string ev = "# running max |y - r| [nm] from t = " + f(t_ss, 4) +
+                             " s: as printed without DOB, as printed (b), reconstructed without DOB, reconstructed (b)\n";
+            for (Index k = 0; k < s_rec_b.kept(); ++k) {
+                const auto kk = static_cast<std::size_t>(k);
+                if (s_rec_b.t[kk] < t_ss || (k % 40 != 0 && k + 1 != s_rec_b.kept())) continue;
+                ev += f(s_rec_b.t[kk], 5) + " " + f(env[0][kk] * 1e9, 5) + " " + f(env[1][kk] * 1e9, 5) + " " +
+                      f(env[2][kk] * 1e9, 5) + " " + f(env[3][kk] * 1e9, 5) + "\n";
+            }
+            ctx.write_data("recon_envelope.dat", ev);
+            // signed disturbance-free offsets (y - r after 2 s) and the step's first error
+            const auto signed_offset = [&](const SampledDataLoop& l) {
+                Scenario s0;
+                s0.steps = static_cast<Index>(std::llround(2.0 / sample_time()));
+                const SimulationRecord rec0 = simulate_case(l, s0);
+                return rec0.y(0, rec0.kept() - 1) - rec0.r(0, rec0.kept() - 1);
+            };
+            GnuplotVars v;
+            v.set("t_ss", t_ss)
+                .set("corner_hz", fc)
+                .set("err_printed_nodob", e_asp_0 * 1e9)
+                .set("err_printed_b", e_asp_b * 1e9)
+                .set("err_recon_nodob", e_rec_0 * 1e9)
+                .set("err_recon_b", e_rec_b * 1e9)
+                .set("offset_recon_b", signed_offset(loop_rec_b) * 1e9)
+                .set("offset_recon_nodob", signed_offset(loop_rec_0) * 1e9)
+                .set("offset_printed_b", signed_offset(loop_asp_b) * 1e9)
+                .set("step_error_at_0", (s_rec_b.y(0, 0) - s_rec_b.r(0, 0)) * 1e9)
+                .set("claim_dob_nm", kDobClaim * 1e9)
+                .set("steady_band_nm", kSteadyBand * 1e9);
+            ctx.write_gp_vars("recon_labels.gp", v);
+        }
         ctx.write_data("recon_mu_printed.dat", mu_table("as-printed weights, reading (b)", mu_asp.sweep));
         ctx.write_data("recon_mu_recon.dat", mu_table("reconstructed weights (ours), reading (b)", mu_rec.sweep));
         j["pipeline"] = {{"corner_hz", fc},
@@ -313,8 +353,8 @@ int main(int argc, char** argv) {
         const std::string strict_nm = "a strict bound stated in the text (less than 1 nm)";
         ctx.claims.add({"recon_tracking_error", src + "; Sec. 4, Fig. 7",
                         "steady-state tracking error with the reconstructed DOB, reading (b) of Fig. 3", "nm",
-                        kDobClaim * 1e9, e_rec_b * 1e9, 0.0, strict_nm, Comparison::AtMost, "paper",
-                        "not reproduced",
+                        kDobClaim * 1e9, e_rec_b * 1e9, 0.0, strict_nm, Comparison::AtMost, "reconstructed",
+                        "not met",
                         "reconstructed: (b) " + f(e_rec_b * 1e9) + " nm, (a) " + f(e_rec_a * 1e9) + " nm, without DOB " +
                             f(e_rec_0 * 1e9) + " nm; as printed: (b) " + f(e_asp_b * 1e9) + " nm, without DOB " +
                             f(e_asp_0 * 1e9) + " nm; " + window + "; max |eig| of the reconstructed 40 kHz loops " +
@@ -323,21 +363,21 @@ int main(int argc, char** argv) {
         const std::string strict_mu = "the paper states a strict bound (SSV below 1), no rounding involved";
         ctx.claims.add({"recon_mu_peak_upper", src + "; Sec. 4, Fig. 9",
                         "peak of the mixed mu upper bound, reconstructed design, reading (b)", "", 1.0,
-                        mu_rec.sweep.peak_upper, 0.0, strict_mu, Comparison::AtMost, "paper",
-                        "reproduced",
+                        mu_rec.sweep.peak_upper, 0.0, strict_mu, Comparison::AtMost, "reconstructed",
+                        "met",
                         "reconstructed " + f(mu_rec.sweep.peak_upper, 5) + " at " + f(mu_rec.sweep.w_peak_upper, 2) +
                             " rad/s (reading (a): " + f(mu_rec_a.sweep.peak_upper, 5) + "); as printed " +
                             f(mu_asp.sweep.peak_upper, 5) + "; " + std::to_string(mu_rec.sweep.w.size()) + " frequencies"});
         ctx.claims.add({"recon_mu_peak_lower", src + "; Sec. 4, Fig. 9",
                         "peak of the certified mu lower bound, reconstructed design, reading (b)", "", 1.0,
-                        mu_rec.sweep.peak_lower, 0.0, strict_mu, Comparison::AtMost, "paper",
-                        "reproduced",
+                        mu_rec.sweep.peak_lower, 0.0, strict_mu, Comparison::AtMost, "reconstructed",
+                        "met",
                         "reconstructed " + f(mu_rec.sweep.peak_lower, 5) + " (reading (a): " + f(mu_rec_a.sweep.peak_lower, 5) +
                             "); as printed " + f(mu_asp.sweep.peak_lower, 5)});
         ctx.claims.add({"recon_rs_margin", src + "; Sec. 4, Fig. 9",
                         "brute-force robust-stability margin k_max (box scale), reconstructed design, reading (b)", "", 1.0,
                         mu_rec.ray.k_max, 0.0, "mu < 1 (strict) is equivalent to k_max > 1; k bisected to machine precision",
-                        Comparison::AtLeast, "paper", "reproduced",
+                        Comparison::AtLeast, "reconstructed", "met",
                         "k_max = " + f(mu_rec.ray.k_max, 5) + ": stable for |d(wn)/wn| < " +
                             f(100.0 * kWnVariation * mu_rec.ray.k_max, 2) + " % and |d(zeta)/zeta| < " +
                             f(100.0 * kZetaVariation * mu_rec.ray.k_max, 2) + " % (reading (a): " + f(mu_rec_a.ray.k_max, 5) +
@@ -352,7 +392,7 @@ int main(int argc, char** argv) {
                             std::string("relative distance of 1/k_max (brute force) outside [mu lower peak, mu upper peak], ") + nm,
                             "", 0.0, outside, 1e-6,
                             "k_max bisected to machine precision; eigenvalue sign decisions ~1e-9 relative (as the Fig. 9 brackets)",
-                            Comparison::AtMost, "invariant", "reproduced",
+                            Comparison::AtMost, "invariant", "holds",
                             "1/k_max = " + f(ik, 6) + " in [" + f(lo, 6) + ", " + f(hi, 6) + "]"});
         }
     });
