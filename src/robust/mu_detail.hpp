@@ -1,7 +1,7 @@
 #pragma once
 /// \file mu_detail.hpp
 /// \brief Internals shared by the μ sources (mu_structure.cpp, mu_upper.cpp, mu_lower.cpp,
-///        mu_sweep.cpp and their per-type parts): block offsets, input checks, the small fixed-capacity matrix type,
+///        mu_sweep.cpp): block offsets, input checks, the small fixed-capacity matrix type,
 ///        and the upper-bound routine the sweep calls directly. Private to src/robust: users
 ///        include robust/mu.hpp.
 #include <complex>
@@ -44,18 +44,5 @@ using SmallCMat = Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, k
 /// without the input check; \p warm and \p lower_known as mu_upper_mixed(). mu_upper.cpp.
 MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
                         const MuUpperBound* warm, double lower_known);
-
-/// upper_impl for one matrix type each (mu_upper_small.cpp: SmallCMat, mu_upper_dyn.cpp:
-/// MatrixXcd); the template is in mu_upper_detail.hpp.
-MuUpperBound upper_impl_small(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
-                              const MuUpperBound* warm, double lower_known);
-MuUpperBound upper_impl_dyn(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
-                            const MuUpperBound* warm, double lower_known);
-
-/// The lower bound of mu.hpp without the input check, for one matrix type each
-/// (mu_lower_small.cpp: SmallCMat, mu_lower_dyn.cpp: MatrixXcd); the template is in
-/// mu_lower_detail.hpp.
-MuLowerBound lower_impl_small(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, const MuLowerBound* warm);
-MuLowerBound lower_impl_dyn(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, const MuLowerBound* warm);
 
 }  // namespace dobshape::mu_detail
