@@ -4,10 +4,13 @@
 # its peak (the other reading of "about 4 dB"). The grid is refined at the lightly damped poles
 # and zeros (the notch at the plant's mode is resolved). Numbers: gen_fig8 -> fig8_labels.gp.
 # Data: gen_fig8 -> fig8.dat (f_Hz, |S| dB without, (a), (b); ratio (a), (b) dB).
+# Overlay (forensics, ours): the printed Eq. (15) Q in the classical DOB (hypothesis):
+# gen_hypotheses -> hyp_printed_q_fig8.dat (f_Hz, |S| dB, ratio dB), hyp_labels.gp.
 data_dir = ARG1; out_file = ARG2
 fig_height = 900
 load 'figures/style.gp'
 load dat('fig8_labels.gp')
+load dat('hyp_labels.gp')
 set multiplot layout 2,1 title "Fig. 8: output sensitivity d_{out} → y with and without the DOB"
 set logscale x
 set format x "10^{%L}"
@@ -28,7 +31,8 @@ plot paper_peak_db w l lc rgb "#000000" lw 1 dt 2 t "paper: peak about 4 dB", \
      spec_db w l ls 5 t "6 dB specification (Sec. 4)", \
      dat('fig8.dat') u 1:2 w l ls 2 t "without DOB: u = K_x(y-r)", \
      ''              u 1:3 w l ls 3 t "with DOB, reading (a): u = K_x(y-r) + K_{DOB}y", \
-     ''              u 1:4 w l ls 1 t "with DOB, reading (b): u = (1-Q)^{-1}(u_x - QG^{-1}y)"
+     ''              u 1:4 w l ls 1 t "with DOB, reading (b): u = (1-Q)^{-1}(u_x - QG^{-1}y)", \
+     dat('hyp_printed_q_fig8.dat') u 1:2 w l ls 4 lw 1.2 t sprintf("printed Eq. (15) Q (hypothesis), reading (b): peak %.2f dB at %.0f Hz", pq_s_peak, pq_s_peak_hz)
 unset label 2
 unset label 4
 unset arrow 3
@@ -43,6 +47,7 @@ plot paper_peak_db w l lc rgb "#000000" lw 1 dt 2 t "paper: about 4 dB", \
      0 w l ls 5 notitle, \
      dat('fig8.dat') u 1:5 w l ls 3 t "reading (a) / no DOB", \
      ''              u 1:6 w l ls 1 t "reading (b) / no DOB", \
+     dat('hyp_printed_q_fig8.dat') u 1:3 w l ls 4 lw 1.2 t sprintf("printed Eq. (15) Q (hypothesis) / no DOB: worst below 50 Hz %+.2f dB", pq_lowfreq_worst), \
      '+' u (ratio_peak_b_hz):(ratio_peak_b) w p pt 7 ps 1.0 lc rgb "#0b4f9c" notitle, \
      '+' u (ratio_peak_a_hz):(ratio_peak_a) w p pt 7 ps 1.0 lc rgb "#27ae60" notitle
 unset multiplot

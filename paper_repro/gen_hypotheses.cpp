@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
                         var.id.c_str(), eps_gs, d.margin.eps_max, qa.dc_gain_db, qa.cutoff_hz, static_cast<long>(qa.minimal.order),
                         static_cast<long>(qa.reduced.order), qa.relative_degree, cm.worst_half_units, sa.peak_db, sb.peak_db,
                         tb.err * 1e9, ta.err * 1e9);
-            nlohmann::json jv = {{"id", var.id},
+            nlohmann::json jv = {{"name", var.id},
                                  {"description", var.description},
                                  {"num", var.w.num},
                                  {"den", var.w.den},
@@ -309,7 +309,7 @@ int main(int argc, char** argv) {
                             0.0, qa.dc_gain_db, 1e-6, "Q(0) from a realization of order ~10 with an exact pole at 0 in K: ~1e-9 relative, 1e-6 dB",
                             Comparison::Within, "invariant", "holds", "20 log10 |Q(0)| = " + g(qa.dc_gain_db, 3)});
         }
-        ctx.write_data("hyp_integral.json", jint.dump(2) + "\n");
+        ctx.write_data("hyp_integral.json", nlohmann::json{{"variants", jint}}.dump(2) + "\n");
 
         v.set("pq_err", tq.err * 1e9)
             .set("pq_s_peak", sq.peak_db)

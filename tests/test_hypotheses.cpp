@@ -1,0 +1,121 @@
+// Tests of the hypothesis helpers (paper_repro/lib/hypotheses.hpp): the printed Eq. (15) Q in
+// the classical DOB against Eq. (15) evaluated directly, reading (b) closed by two routes, the
+// coefficient comparison on the printed Q itself, the integrating W_DOB1 variants, and the
+// disturbance recalibration against the project's own bisection (slow).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <complex>
+#include <numbers>
+
+#include "analysis/freqresp.hpp"
+#include "case_study.hpp"
+#include "core/error.hpp"
+#include "design.hpp"
+#include "hypotheses.hpp"
+#include "synthesis/dob.hpp"
+#include "synthesis/loop_shaping.hpp"
+#include "time_study.hpp"
+
+using namespace dobshape;
+using namespace dobshape::paper;
+namespace hy = dobshape::paper::hypotheses;
+using cd = std::complex<double>;
+
+namespace {
+constexpr double kTwoPi = 2.0 * std::numbers::pi;
+
+double abscissa(const StateSpace& s) {
+    const VectorXcd p = s.poles();
+    double m = -1e300;
+    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
+    return m;
+}
+}  // namespace
+
+TEST_CASE("printed-Q classical DOB equals Eq. (15) evaluated directly", "[hypotheses]") {
+    const StateSpace C = hy::printed_q_classical_controller();
+    const TransferFunction q = q_printed_tf(), g = plant_tf();
+    const FrequencyResponse fc(C), fk(paper_design().x.K);
+    const FrequencyResponse fs(hy::sensitivity_of_controller(C));
+    // u = (1 - Q)^-1 (K_x (y - r) - Q G^-1 y): r -> u is -K_x/(1 - Q), y -> u is (K_x - Q/G)/(1 - Q);
+    // S = (1 - Q)/(1 - G K_x). Polynomials of degree <= 6 evaluated by Horner against a zpk-built
+    // realization: rounding times the conditioning of 1 - Q near s = 0 and of the plant's
+    // 0.35 %-damped mode; 1e-8 relative leaves a wide margin over the ~1e-12 observed.
+    for (const double fz : {0.1, 1.0, 10.0, 50.0, 81.2, 300.0, 3000.0}) {
+        const cd s(0.0, kTwoPi * fz);
+        const cd qs = q(s), gs = g(s), kx = fk.at(kTwoPi * fz)(0, 0);
+        const MatrixXcd h = fc.at(kTwoPi * fz);
+        const cd ur = -kx / (1.0 - qs), uy = (kx - qs / gs) / (1.0 - qs);
+        CHECK(std::abs(h(0, 0) - ur) <= 1e-8 * std::abs(ur));
+        CHECK(std::abs(h(0, 1) - uy) <= 1e-8 * std::abs(uy));
+        const cd sref = (1.0 - qs) / (1.0 - gs * kx);
+        CHECK(std::abs(fs.at(kTwoPi * fz)(0, 0) - sref) <= 1e-8 * std::abs(sref));
+    }
+    // the nominal loop is stable (the classical DOB keeps the poles of the K_x loop and of Q)
+    CHECK(abscissa(dob_closed_loop(case_study().Gx, C)) < 0.0);
+}
+
+TEST_CASE("reading (b) with one copy of K_DOB equals dob_controller's", "[hypotheses]") {
+    const CaseStudy& cs = case_study();
+    const PaperDesign& pd = paper_design();
+    const StateSpace C1 = hy::classical_reading_single_copy(cs.Gx, pd.x.K, pd.dob.K);
+    const StateSpace C2 = dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical);
+    CHECK(C1.nx() == cs.Gx.nx() + pd.x.K.nx() + pd.dob.K.nx());
+    const FrequencyResponse f1(C1), f2(C2);
+    // the same transfer function realized two ways: rounding times the conditioning of the
+    // 1.2e7 rad/s pole of W_x1 against the 500 rad/s mode, 1e-9 relative
+    for (const double fz : {0.01, 1.0, 30.0, 81.25, 500.0, 1e4}) {
+        const MatrixXcd a = f1.at(kTwoPi * fz), b = f2.at(kTwoPi * fz);
+        for (Index j = 0; j < 2; ++j) CHECK(std::abs(a(0, j) - b(0, j)) <= 1e-9 * std::abs(b(0, j)));
+    }
+    // with an integrator in K_DOB the single-copy loop is asymptotically stable
+    LoopShapingOptions opt;
+    opt.gamma_factor = kGammaFactor;
+    const auto variants = hy::integral_w_dob1_variants();
+    const LoopShapingDesign d = ncfsyn(cs.Gx, to_ss(variants.front().w), cs.Wdob2, opt);
+    CHECK(abscissa(dob_closed_loop(cs.Gx, hy::classical_reading_single_copy(cs.Gx, pd.x.K, d.K))) < 0.0);
+    CHECK_THROWS_AS(hy::classical_reading_single_copy(cs.G, pd.x.K, pd.dob.K), InvalidArgument);
+}
+
+TEST_CASE("the coefficient comparison returns 0 half-units on the printed Q itself", "[hypotheses]") {
+    const hy::CoefficientMatch m = hy::q_coefficients_against_printed(to_ss(q_printed_tf()));
+    REQUIRE(m.formed);
+    // poly() of the eigenvalues of a 4-state realization: ~1e-13 relative per coefficient,
+    // i.e. ~1e-11 half-units (a half-unit is 1/100 of the coefficient or more)
+    CHECK(m.worst_half_units < 1e-8);
+    REQUIRE(m.den4.size() == 5);
+    CHECK(m.den4[4] == Approx(3.1e11).epsilon(1e-12));
+    CHECK(m.num4[3] == Approx(4.9e8).epsilon(1e-10));
+    // a Q of lower order cannot be compared
+    CHECK_FALSE(hy::q_coefficients_against_printed(to_ss(TransferFunction({1.0}, {1.0, 1.0}))).formed);
+}
+
+TEST_CASE("integrating W_DOB1 variants: a pole at s = 0, the printed weight otherwise", "[hypotheses]") {
+    const TransferFunction w = w_dob1_tf();
+    const auto vs = hy::integral_w_dob1_variants();
+    REQUIRE(vs.size() == 5);
+    for (const auto& v : vs) CHECK(v.w.den.back() == 0.0);
+    // the primary change touches exactly one printed coefficient
+    CHECK(vs[0].w.num == w.num);
+    CHECK(vs[0].w.den[0] == w.den[0]);
+    CHECK(vs[0].w.den[1] == w.den[1]);
+    // the PI variants are W (s + a)/s at every frequency (exact products of 2-digit numbers: 1e-14)
+    for (std::size_t i = 2; i < vs.size(); ++i) {
+        const double a = i == 2 ? 1.0 : (i == 3 ? 10.0 : 100.0);
+        for (const double wk : {0.3, 7.0, 505.0, 1e5}) {
+            const cd s(0.0, wk);
+            const cd ref = w(s) * (s + a) / s;
+            CHECK(std::abs(vs[i].w(s) - ref) <= 1e-14 * std::abs(ref) * 10.0);
+        }
+    }
+}
+
+TEST_CASE("calibrate_corner_for agrees with the bisection of calibrate_corner", "[hypotheses][.slow]") {
+    const double t_ss = fig7_setup().t_steady;
+    const double fc = hy::calibrate_corner_for(kNoDobClaim, kDisturbanceSeed, 2, t_ss, 1e-9);
+    // two root finders of the same function: the bisection stops at 1e-9 relative in f, the
+    // regula falsi at 1e-9 relative in the error; the slope d log e / d log f is O(1): 1e-7
+    CHECK(fc == Approx(fig7_setup().corner_hz).epsilon(1e-7));
+    CHECK(hy::nodob_error(fc, kDisturbanceSeed, 2, t_ss) == Approx(kNoDobClaim).epsilon(1e-8));
+}
