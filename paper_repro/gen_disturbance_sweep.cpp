@@ -122,6 +122,12 @@ int main(int argc, char** argv) {
             .set("q_lo", q_lo * 1e9).set("q_hi", q_hi * 1e9)
             .set("claim_dob_nm", kDobClaim * 1e9).set("claim_nodob_nm", kNoDobClaim * 1e9);
         ctx.write_gp_vars("dist_sweep_labels.gp", v);
+        ctx.write_data("dist_sweep.json", nlohmann::json{{"disturbances", rows.size()},
+                                                         {"corner_hz_min", c_lo}, {"corner_hz_max", c_hi},
+                                                         {"inner_min_nm", a_lo * 1e9}, {"inner_max_nm", a_hi * 1e9},
+                                                         {"classical_min_nm", b_lo * 1e9}, {"classical_max_nm", b_hi * 1e9},
+                                                         {"printed_q_min_nm", q_lo * 1e9}, {"printed_q_max_nm", q_hi * 1e9}}
+                                                  .dump(2) + "\n");
 
         const std::string conds = std::to_string(rows.size()) + " disturbances (seeds " + std::to_string(kDisturbanceSeed) + ".." +
                                   std::to_string(kDisturbanceSeed + static_cast<std::uint64_t>(n_seeds) - 1) +

@@ -131,6 +131,22 @@ int main(int argc, char** argv) {
             ctx.write_data("hyp_printed_q_fig9.dat", m);
         }
 
+        {
+            // numbers the forensics page quotes: |S_DOB/S_noDOB| at 1 Hz, |1 - Q| at the disturbance's corner,
+            // the printed W_DOB1's pole pair
+            const TransferFunction qp = q_printed_tf(), w1 = w_dob1_tf();
+            const double pmag = std::sqrt(w1.den[2] / w1.den[0]);
+            ctx.write_data("hyp_printed_q.json",
+                           nlohmann::json{{"ratio_1hz_db", sq.ratio_1hz_db},
+                                          {"corner_hz", fig7.corner_hz},
+                                          {"one_minus_q_at_corner", std::abs(1.0 - qp(cd(0.0, kTwoPi * fig7.corner_hz)))},
+                                          {"w_dob1_pair_magnitude", pmag},
+                                          {"w_dob1_pair_zeta", w1.den[1] / w1.den[0] / (2.0 * pmag)},
+                                          {"track_err_nm", tq.err * 1e9},
+                                          {"track_err_continuous_nm", tq.err_ct * 1e9}}
+                                   .dump(2) +
+                               "\n");
+        }
         const std::string hyp1 = "hypothesis: Figs. 7-9 were computed with the printed Eq. (15) Q in the classical DOB (reading (b), "
                                  "u = (1-Q)^-1(u_x - Q G^-1 y)) beside K_x: ";
         ctx.claims.add({"forensics_printed_q_track_err_nm", "Sec. 4, Fig. 7 (forensics, ours)",
