@@ -71,9 +71,9 @@ int main(int argc, char** argv) {
                                    f(fig7.corner_hz, 4) + " Hz, calibrated on the no-DOB 13 nm, seed " +
                                    std::to_string(kDisturbanceSeed) + ")";
         const std::size_t n_mu = 200;  // base log points of the mu grid (plus refinement at modes and peaks)
-        const int n_rays = 96;
+        const int n_rays = 72;
         const std::string mu_cond = "mixed real mu, Delta = diag(d1 I2, d2) for wn +-15 %, zeta +-5 %, " + std::to_string(n_mu) +
-                                    " log points 1..1e5 rad/s refined at the modes and twice around the peaks";
+                                    " log points 1..1e5 rad/s refined at the modes and around the peaks (golden section at each peak)";
 
         // =========================== 1. the printed Eq. (15) Q ===========================
         const StateSpace Cq = hy::printed_q_classical_controller();

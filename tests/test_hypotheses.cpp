@@ -63,11 +63,12 @@ TEST_CASE("reading (b) with one copy of K_DOB equals dob_controller's", "[hypoth
     const StateSpace C2 = dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical);
     CHECK(C1.nx() == cs.Gx.nx() + pd.x.K.nx() + pd.dob.K.nx());
     const FrequencyResponse f1(C1), f2(C2);
-    // the same transfer function realized two ways: rounding times the conditioning of the
-    // 1.2e7 rad/s pole of W_x1 against the 500 rad/s mode, 1e-9 relative
+    // the same transfer function realized two ways: evaluating (jwI - A)^-1 of realizations whose
+    // poles span 0.1 rad/s (W_x1) to 1.2e7 rad/s costs eps x their ratio, ~1e-8 relative at the
+    // lowest frequency (observed 1.7e-9 at 0.01 Hz, 1e-10 at the mode)
     for (const double fz : {0.01, 1.0, 30.0, 81.25, 500.0, 1e4}) {
         const MatrixXcd a = f1.at(kTwoPi * fz), b = f2.at(kTwoPi * fz);
-        for (Index j = 0; j < 2; ++j) CHECK(std::abs(a(0, j) - b(0, j)) <= 1e-9 * std::abs(b(0, j)));
+        for (Index j = 0; j < 2; ++j) CHECK(std::abs(a(0, j) - b(0, j)) <= 1e-8 * std::abs(b(0, j)));
     }
     // with an integrator in K_DOB the single-copy loop is asymptotically stable
     LoopShapingOptions opt;

@@ -123,8 +123,9 @@ RobustNumbers robust_numbers(const StateSpace& controller, std::size_t n_base, i
     std::vector<double> w = frequency_grid(M, 0.0, 5.0, n_base, go);  // 1 .. 1e5 rad/s
     RobustNumbers r;
     r.sweep = mu_sweep(M, s, w);
-    // the real-parameter peaks are a fraction of a hertz wide: refine around them twice
-    for (const auto& [rel, n] : {std::tuple{1e-2, 200}, std::tuple{5e-4, 100}}) {
+    // the real-parameter peaks are a fraction of a hertz wide: refine the grid around them once
+    // (+-1 %, 201 points; mu_sweep then refines each peak by golden section)
+    for (const auto& [rel, n] : {std::tuple{1e-2, 200}}) {
         for (const double wc : {r.sweep.w_peak_upper, r.sweep.w_peak_lower})
             if (wc > 0.0)
                 for (int i = 0; i <= n; ++i) w.push_back(wc * (1.0 - rel + 2.0 * rel * i / n));

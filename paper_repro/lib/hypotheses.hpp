@@ -76,8 +76,8 @@ struct TrackingNumbers {
 TrackingNumbers tracking_numbers(const StateSpace& controller, const Scenario& sc, double t_from, bool continuous = true);
 
 /// The Fig. 9 numbers of a loop: mixed μ (Δ = diag(δ1 I2, δ2), real) on a log grid
-/// 1..1e5 rad/s of n_base points refined at the closed loop's lightly damped modes and twice
-/// around the peaks (±1 %, ±0.05 %), and the brute-force margin from closed-loop eigenvalues
+/// 1..1e5 rad/s of n_base points refined at the closed loop's lightly damped modes and once
+/// around the peaks (±1 %, 201 points; mu_sweep refines each peak by golden section), and the brute-force margin from closed-loop eigenvalues
 /// of the directly perturbed plant along n_rays rays.
 struct RobustNumbers {
     MuSweep sweep;
