@@ -122,7 +122,15 @@ int main(int argc, char** argv) {
             .set("q_lo", q_lo * 1e9).set("q_hi", q_hi * 1e9)
             .set("claim_dob_nm", kDobClaim * 1e9).set("claim_nodob_nm", kNoDobClaim * 1e9);
         ctx.write_gp_vars("dist_sweep_labels.gp", v);
+        // the Fig. 7 disturbance itself (seed kDisturbanceSeed, order 2), for the page's comparison with gen_fig7
+        double def_corner = std::numeric_limits<double>::quiet_NaN(), def_classical = def_corner;
+        for (const Row& r : rows)
+            if (r.seed == kDisturbanceSeed && r.order == 2) {
+                def_corner = r.corner_hz;
+                def_classical = r.classical * 1e9;
+            }
         ctx.write_data("dist_sweep.json", nlohmann::json{{"disturbances", rows.size()},
+                                                         {"default_corner_hz", def_corner}, {"default_classical_nm", def_classical},
                                                          {"corner_hz_min", c_lo}, {"corner_hz_max", c_hi},
                                                          {"inner_min_nm", a_lo * 1e9}, {"inner_max_nm", a_hi * 1e9},
                                                          {"classical_min_nm", b_lo * 1e9}, {"classical_max_nm", b_hi * 1e9},
