@@ -16,6 +16,7 @@ Nothing of the ledger is retyped: every table, box and number is generated from 
                          draws it, a visible note of class dobshape-optional-figure (docs-check accepts
                          it, and says so); once the script exists, the PNG is required as for @FIGURE@
   @FIGURES:<name>@       every <figures>/<name>*.png (name followed by a non-digit), captioned by name
+  @DATA_TABLE:<file>@    the Markdown table a generator wrote to build/data/<file>, inserted as it is
 
 and anywhere in a line:
 
@@ -548,6 +549,12 @@ def expand(name, text, claims, claims_by_id, link, a, order):
             out.append(figure(fname, cap, a.figures, optional=optional))
         elif key == "FIGURES":
             out.append(figures(arg, a.figures))
+        elif key == "DATA_TABLE":
+            try:
+                with open(os.path.join(a.data, arg)) as fh:
+                    out.append("\n" + fh.read() + "\n")
+            except OSError as e:
+                raise PageError("@DATA_TABLE:%s@: cannot read it: %s" % (arg, e))
         else:
             raise PageError("unknown placeholder %s" % s)
     if label in order:

@@ -26,6 +26,7 @@
 #include "design.hpp"
 #include "generator.hpp"
 #include "lti/interconnect.hpp"
+#include "consistency.hpp"
 #include "reconstructed.hpp"
 #include "robust/mu.hpp"
 #include "robust/uncertainty.hpp"
@@ -140,16 +141,34 @@ std::vector<double> mag_db(const StateSpace& H, const std::vector<double>& f_hz)
 
 int main(int argc, char** argv) {
     return run_generator(argc, argv, "gen_reconstructed", [](GeneratorContext& ctx) {
-        const ReconstructedDesign& r = reconstructed_design();
+        // The reconstructed design (ours), with integral action in both weights (consistency.hpp):
+        // the candidate robustly stable on the box grid with |S| <= 6 dB and Q(0) = 0 dB whose Fig. 7
+        // tracking error is smallest.
+        const IntegralReconstruction& ir = integral_reconstruction();
+        const struct {
+            const LoopShapingDesign& dob;
+            const LoopShapingDesign& x;
+        } r{ir.dob, ir.x->design};
         const PaperDesign& pd = paper_design();
-        const Outcomes rec = outcomes(r.dob, r.x);
+        const CaseStudy& cs0 = case_study();
+        const StateSpace K_rec_b_min = classical_controller_minimal(cs0.Gx, r.x.K, r.dob.K);
+        Outcomes rec{};
+        rec.eps = ir.score.eps;
+        // L_DOB has an integrator: its gain at 0.01 Hz instead of the (infinite) DC gain
+        rec.ldob_dc_db = db(std::abs(evalfr(r.dob.Gs, {0.0, 2.0 * std::numbers::pi * 0.01})(0, 0)));
+        rec.q_dc_db = ir.score.q_dc_db;
+        rec.q_cut = ir.score.q_cut_hz;
+        rec.s_a = s_peak_db(dob_output_sensitivity(cs0.Gx, r.x.K, &r.dob.K, Fig3Reading::InnerLoop), PlantParameters{}.wn);
+        rec.s_b = ir.score.s_peak_db;
+        rec.box_a = box_abscissa(r.x.K, &r.dob.K, Fig3Reading::InnerLoop, 11, 11);
+        rec.box_b = box_abscissa_controller(K_rec_b_min, 11, 11);
         const Outcomes asp = outcomes(pd.dob, pd.x);
+        const DobWeightParams& p = ir.score.params;
         const double two_pi = 2.0 * std::numbers::pi;
-        const ReconstructedParameters& p = r.params;
 
-        std::printf("reconstructed design (ours): fp = %.1f Hz, zeta_p = %.3f, zeta_z = %.3f (DOB); fh = %.0f Hz, "
-                    "zeta_z = %.3f (x); %zu candidates, %zu failed\n",
-                    p.wp / two_pi, p.zeta_p, p.zeta_z, p.wh / two_pi, p.zeta_zx, r.candidates, r.failed);
+        std::printf("reconstructed design (ours): W_DOB1 with an integrator, 0 dB crossover %.0f Hz, roll-off at %.1f x "
+                    "crossover, zero damping %.3f; %s; %zu candidates\n",
+                    p.crossover_hz, p.pole_ratio, p.zeta_z, to_string(ir.x->which).c_str(), ir.candidates.size());
         std::printf("%-28s %12s %12s\n", "outcome", "reconstructed", "as printed");
         const auto line = [](const char* n, double a, double b) { std::printf("%-28s %12.4f %12.4f\n", n, a, b); };
         line("eps_max(G_s)", rec.eps, asp.eps);
@@ -169,13 +188,14 @@ int main(int argc, char** argv) {
         };
         j["reconstructed"] = put(rec);
         j["as_printed"] = put(asp);
-        j["reconstructed"]["parameters"] = {{"fp_hz", p.wp / two_pi}, {"zeta_p", p.zeta_p}, {"zeta_z_dob", p.zeta_z},
-                                            {"fh_hz", p.wh / two_pi}, {"zeta_z_x", p.zeta_zx}, {"dc_gain", p.dc_gain}};
-        j["reconstructed"]["ldob_cutoff_hz"] = r.ldob_cutoff_hz;
-        j["reconstructed"]["lx_crossover_hz"] = r.lx_crossover_hz;
+        j["reconstructed"]["parameters"] = {{"crossover_hz", p.crossover_hz}, {"pole_ratio", p.pole_ratio},
+                                            {"zeta_z_dob", p.zeta_z}, {"integrator", true}};
+        j["reconstructed"]["ldob_crossover_hz"] = ir.score.ldob_bw_hz;
+        j["reconstructed"]["lx_crossover_hz"] = ir.score.lx_bw_hz;
         j["reconstructed"]["eps_dob"] = r.dob.margin.eps_max;
         j["reconstructed"]["eps_x"] = r.x.margin.eps_max;
-        const TransferFunction wd = recon_w_dob1(p), wx = recon_w_x1(p);
+        j["reconstructed"]["track_nm_sweep"] = ir.score.track_nm;
+        const TransferFunction wd = family_w_dob1(p), wx = ir.x->w_x1;
         j["reconstructed"]["w_dob1"] = {{"num", wd.num}, {"den", wd.den}};
         j["reconstructed"]["w_x1"] = {{"num", wx.num}, {"den", wx.den}};
 
@@ -186,23 +206,26 @@ int main(int argc, char** argv) {
                         Comparison::AtLeast, "reconstructed", "met",
                         "DOB channel " + f(r.dob.margin.eps_max) + ", feedback channel " + f(r.x.margin.eps_max) + "; " +
                             note(asp.eps, 4)});
-        ctx.claims.add({"recon_ldob_dc_db", src + "; Sec. 3", "DC gain of L_DOB (20 log10)", "dB", 3.0, rec.ldob_dc_db, 0.5,
-                        "3 dB printed as an integer: half a unit", Comparison::Within, "reconstructed", "met",
-                        "imposed by the weight family; " + note(asp.ldob_dc_db, 2) + " dB"});
-        ctx.claims.add({"recon_ldob_bandwidth_hz", src + "; Sec. 3", "-3 dB bandwidth of L_DOB", "Hz", 50.0,
-                        r.ldob_cutoff_hz, 5.0, "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed",
-                        "not met", "the search targets the Q cut-off, not this bandwidth"});
-        ctx.claims.add({"recon_lx_crossover_hz", src + "; Sec. 3", "0 dB crossover of L_x", "Hz", 100.0, r.lx_crossover_hz,
+        ctx.claims.add({"recon_ldob_dc_db", src + "; Sec. 3",
+                        "low-frequency gain of L_DOB (20 log10), at 0.01 Hz: the DC gain is infinite (integrator in W_DOB1)", "dB",
+                        3.0, rec.ldob_dc_db, 0.5, "3 dB printed as an integer: half a unit", Comparison::Within, "reconstructed",
+                        "not met",
+                        "integral action gives Q(0) = 1 and excludes a finite DC gain of L_DOB (consist_q0_with_ldob_3db); " +
+                            note(asp.ldob_dc_db, 2) + " dB (DC)"});
+        ctx.claims.add({"recon_ldob_bandwidth_hz", src + "; Sec. 3", "bandwidth of L_DOB (0 dB crossover, as ld_bandwidth_hz)", "Hz",
+                        50.0, ir.score.ldob_bw_hz, 5.0, "'50Hz' read to the tens digit: half a unit", Comparison::Within,
+                        "reconstructed", "not met",
+                        "chosen for the tracking error among the robust candidates (consist_track_with_qcut50)"});
+        ctx.claims.add({"recon_lx_crossover_hz", src + "; Sec. 3", "0 dB crossover of L_x", "Hz", 100.0, ir.score.lx_bw_hz,
                         5.0, "'100Hz' read to two significant digits: half a unit", Comparison::Within, "reconstructed",
-                        "met", "imposed by the weight family (gain set at 100 Hz)"});
+                        "met", "imposed by the weight family (gain set at 100 Hz, integrator below)"});
         ctx.claims.add({"recon_q_dc_db", src + "; Fig. 5", "DC gain of the Q-filter", "dB", 0.0, rec.q_dc_db, 0.5,
-                        "'0dB' printed as an integer: half a unit", Comparison::Within, "reconstructed", "not met",
-                        note(asp.q_dc_db, 2) + " dB. With Q = -L/(1-L) and L(0) = K_DOB G_x(0) real and negative "
-                        "(stabilizing), |Q(0)| = |L(0)|/(1+|L(0)|) < 1: 0 dB needs |L(0)| >> 1, i.e. integral action, "
-                        "which a DC gain of 3 dB for L_DOB excludes"});
+                        "'0dB' printed as an integer: half a unit", Comparison::Within, "reconstructed", "met",
+                        note(asp.q_dc_db, 2) + " dB. The integrator in W_DOB1 puts one in K_DOB, so L(0) is infinite and "
+                        "Q(0) = -L(0)/(1 - L(0)) = 1 (consist_integral_q0)"});
         ctx.claims.add({"recon_q_cutoff_hz", src + "; Fig. 5", "-3 dB cut-off of the Q-filter", "Hz", 50.0, rec.q_cut, 5.0,
-                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed", "met",
-                        note(asp.q_cut, 1) + " Hz"});
+                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed", "not met",
+                        note(asp.q_cut, 1) + " Hz; a 50 Hz cut-off costs tracking error (consist_track_with_qcut50)"});
         for (auto [id, v, va, rd] : {std::tuple{"recon_s_peak_db_a", rec.s_a, asp.s_a, "(a) inner loop"},
                                      std::tuple{"recon_s_peak_db_b", rec.s_b, asp.s_b, "(b) classical"}})
             ctx.claims.add({id, src + "; Fig. 8", std::string("peak of the output sensitivity, Fig. 3 reading ") + rd, "dB",
@@ -219,7 +242,7 @@ int main(int argc, char** argv) {
         // ------------------------------------------------------------ Fig. 7 conditions (40 kHz)
         //! [recon_pipeline]
         const CaseStudy& cs = case_study();
-        const StateSpace K_rec_b = dob_controller(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical);
+        const StateSpace& K_rec_b = K_rec_b_min;  // one copy of K_DOB (consistency.hpp: the integrator)
         const StateSpace K_rec_a = dob_controller(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::InnerLoop);
         const StateSpace K_rec_0 = dob_controller(cs.Gx, r.x.K, nullptr, Fig3Reading::InnerLoop);
         const auto rt = ControllerDiscretization::ResidualizeTustin;
@@ -274,7 +297,7 @@ int main(int argc, char** argv) {
         const StateSpace S_a0 = dob_output_sensitivity(cs.Gx, pd.x.K, nullptr, Fig3Reading::Classical),
                          S_ab = dob_output_sensitivity(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical),
                          S_r0 = dob_output_sensitivity(cs.Gx, r.x.K, nullptr, Fig3Reading::Classical),
-                         S_rb = dob_output_sensitivity(cs.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical);
+                         S_rb = series(output_sensitivity(cs.Gx, r.dob.K), output_sensitivity(cs.Gx, r.x.K));  // S_b = S_DOB S_x
         std::vector<double> fq = to_hz(frequency_grid({&Qp_ss, &Qa_ss, &Qr_ss, &S_a0, &S_ab, &S_r0, &S_rb},
                                                       std::log10(two_pi * 0.1), std::log10(two_pi * 1e4), 1201));
         const double fres = PlantParameters{}.wn / two_pi;
