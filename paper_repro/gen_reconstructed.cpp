@@ -231,13 +231,23 @@ int main(int argc, char** argv) {
             ctx.claims.add({id, src + "; Fig. 8", std::string("peak of the output sensitivity, Fig. 3 reading ") + rd, "dB",
                             4.0, v, 0.5, "'about 4dB' read as an integer: half a unit", Comparison::Within, "reconstructed",
                             "not met", note(va, 2) + " dB"});
-        for (auto [id, v, va, rd] : {std::tuple{"recon_rs_box_a", rec.box_a, asp.box_a, "(a) inner loop"},
-                                     std::tuple{"recon_rs_box_b", rec.box_b, asp.box_b, "(b) classical"}})
+        // reading (a) with integral action in both channels: u = K_x (y - r) + K_DOB y puts two integrators
+        // in parallel behind one output; one combination of them is unobservable from u and sits at s = 0
+        // in every closed loop (driven by r), so (a) is not internally stable for this design.
+        for (auto [id, v, va, rd, expect] :
+             {std::tuple{"recon_rs_box_a", rec.box_a, asp.box_a, "(a) inner loop", "not met"},
+              std::tuple{"recon_rs_box_b", rec.box_b, asp.box_b, "(b) classical (one copy of K_DOB)", "met"}})
             ctx.claims.add({id, src + "; Fig. 9",
                             std::string("max Re of the closed-loop poles over an 11x11 grid of wn +-15 %, zeta +-5 %, reading ") + rd,
-                            "rad/s", 0.0, v, 0.0, "strict stability: no tolerance (a grid check, not mu)",
-                            Comparison::AtMost, "reconstructed", "met",
-                            note(va, 4) + " rad/s (" + (va > 0.0 ? "unstable" : "stable") + " somewhere on the grid)"});
+                            "rad/s", -1e-6, v, 0.0,
+                            "strict stability: a pole with |Re| below 1e-6 rad/s is not decided stable (eigenvalues of loops with "
+                            "poles up to 1e7 rad/s, ~1e-13 relative rounding)",
+                            Comparison::AtMost, "reconstructed", expect,
+                            note(va, 4) + " rad/s (" + (va > 0.0 ? "unstable" : "stable") + " somewhere on the grid)" +
+                                (std::string(id) == "recon_rs_box_a"
+                                     ? std::string("; reading (a) with integrators in both channels: two integrators in parallel behind one "
+                                                   "output, one of their combinations unobservable at s = 0")
+                                     : std::string())});
 
         // ------------------------------------------------------------ Fig. 7 conditions (40 kHz)
         //! [recon_pipeline]
@@ -273,22 +283,20 @@ int main(int argc, char** argv) {
                      e_rec_0 = max_tracking_error(s_rec_0, t_ss), e_asp_b = max_tracking_error(s_asp_b, t_ss),
                      e_asp_0 = max_tracking_error(s_asp_0, t_ss);
         double rho_rec = 0.0;
-        for (const SampledDataLoop* l : {&loop_rec_b, &loop_rec_a, &loop_rec_0}) {
+        for (const SampledDataLoop* l : {&loop_rec_b, &loop_rec_0}) {  // (a): see recon_rs_box_a
             const VectorXcd ev = l->closed_loop().A.eigenvalues();
             for (Index i = 0; i < ev.size(); ++i) rho_rec = std::max(rho_rec, std::abs(ev[i]));
         }
         // ------------------------------------------------------------ Fig. 9: mu and k_max
         const Robust mu_rec = robust(K_rec_b);
-        const Robust mu_rec_a = robust(K_rec_a);
         const Robust mu_asp = robust(dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical));
         //! [recon_pipeline]
         std::printf("tracking error [nm] (t >= %.4f s, corner %.4f Hz): reconstructed (b) %.4f (a) %.4f no DOB %.4f; "
                     "as printed (b) %.4f no DOB %.4f\n",
                     t_ss, fc, e_rec_b * 1e9, e_rec_a * 1e9, e_rec_0 * 1e9, e_asp_b * 1e9, e_asp_0 * 1e9);
-        std::printf("crossing w: recon %.4f, recon (a) %.4f, printed %.4f rad/s; worst delta recon (%.4f, %.4f)\n", mu_rec.crossing_w, mu_rec_a.crossing_w, mu_asp.crossing_w, mu_rec.ray.worst_delta(0), mu_rec.ray.worst_delta(1));
-        std::printf("mu (b): reconstructed upper %.5f lower %.5f k_max %.5f; reading (a) upper %.5f k_max %.5f; as printed upper %.5f lower %.5f k_max %.5f\n",
-                    mu_rec.sweep.peak_upper, mu_rec.sweep.peak_lower, mu_rec.ray.k_max, mu_rec_a.sweep.peak_upper,
-                    mu_rec_a.ray.k_max, mu_asp.sweep.peak_upper, mu_asp.sweep.peak_lower, mu_asp.ray.k_max);
+        std::printf("crossing w: recon %.4f, printed %.4f rad/s; worst delta recon (%.4f, %.4f)\n", mu_rec.crossing_w, mu_asp.crossing_w, mu_rec.ray.worst_delta(0), mu_rec.ray.worst_delta(1));
+        std::printf("mu (b): reconstructed upper %.5f lower %.5f k_max %.5f; as printed upper %.5f lower %.5f k_max %.5f\n",
+                    mu_rec.sweep.peak_upper, mu_rec.sweep.peak_lower, mu_rec.ray.k_max, mu_asp.sweep.peak_upper, mu_asp.sweep.peak_lower, mu_asp.ray.k_max);
 
         // ------------------------------------------------------------ figure data
         // 0.1 Hz .. 10 kHz: 1201 log points plus the lightly damped poles and zeros of every plotted
@@ -364,8 +372,6 @@ int main(int argc, char** argv) {
                          {"sampled_loop_max_abs_eig_recon", rho_rec},
                          {"mu", {{"recon_b", {{"upper", mu_rec.sweep.peak_upper}, {"lower", mu_rec.sweep.peak_lower},
                                               {"w_peak", mu_rec.sweep.w_peak_upper}, {"k_max", mu_rec.ray.k_max}}},
-                                 {"recon_a", {{"upper", mu_rec_a.sweep.peak_upper}, {"lower", mu_rec_a.sweep.peak_lower},
-                                              {"k_max", mu_rec_a.ray.k_max}}},
                                  {"printed_b", {{"upper", mu_asp.sweep.peak_upper}, {"lower", mu_asp.sweep.peak_lower},
                                                 {"k_max", mu_asp.ray.k_max}}}}}};
         ctx.write_data("reconstructed.json", j.dump(2) + "\n");
@@ -380,33 +386,30 @@ int main(int argc, char** argv) {
                         "not met",
                         "reconstructed: (b) " + f(e_rec_b * 1e9) + " nm, (a) " + f(e_rec_a * 1e9) + " nm, without DOB " +
                             f(e_rec_0 * 1e9) + " nm; as printed: (b) " + f(e_asp_b * 1e9) + " nm, without DOB " +
-                            f(e_asp_0 * 1e9) + " nm; " + window + "; max |eig| of the reconstructed 40 kHz loops " +
+                            f(e_asp_0 * 1e9) + " nm; " + window + "; max |eig| of the reconstructed 40 kHz loops (b) and without DOB " +
                             f(rho_rec, 9) + "; disturbance-free step offset after 2 s: reconstructed (b) " + f(off_rec_b * 1e9) +
-                            " nm, without DOB " + f(off_rec_0 * 1e9) + " nm (finite DC loop gain of the reconstructed L_x)"});
+                            " nm, without DOB " + f(off_rec_0 * 1e9) + " nm (integral action in both channels)"});
         const std::string strict_mu = "the paper states a strict bound (SSV below 1), no rounding involved";
         ctx.claims.add({"recon_mu_peak_upper", src + "; Sec. 4, Fig. 9",
                         "peak of the mixed mu upper bound, reconstructed design, reading (b)", "", 1.0,
                         mu_rec.sweep.peak_upper, 0.0, strict_mu, Comparison::AtMost, "reconstructed",
                         "met",
                         "reconstructed " + f(mu_rec.sweep.peak_upper, 5) + " at " + f(mu_rec.sweep.w_peak_upper, 2) +
-                            " rad/s (reading (a): " + f(mu_rec_a.sweep.peak_upper, 5) + "); as printed " +
+                            " rad/s; as printed " +
                             f(mu_asp.sweep.peak_upper, 5) + "; " + std::to_string(mu_rec.sweep.w.size()) + " frequencies"});
         ctx.claims.add({"recon_mu_peak_lower", src + "; Sec. 4, Fig. 9",
                         "peak of the certified mu lower bound, reconstructed design, reading (b)", "", 1.0,
                         mu_rec.sweep.peak_lower, 0.0, strict_mu, Comparison::AtMost, "reconstructed",
                         "met",
-                        "reconstructed " + f(mu_rec.sweep.peak_lower, 5) + " (reading (a): " + f(mu_rec_a.sweep.peak_lower, 5) +
-                            "); as printed " + f(mu_asp.sweep.peak_lower, 5)});
+                        "reconstructed " + f(mu_rec.sweep.peak_lower, 5) + "; as printed " + f(mu_asp.sweep.peak_lower, 5)});
         ctx.claims.add({"recon_rs_margin", src + "; Sec. 4, Fig. 9",
                         "brute-force robust-stability margin k_max (box scale), reconstructed design, reading (b)", "", 1.0,
                         mu_rec.ray.k_max, 0.0, "mu < 1 (strict) is equivalent to k_max > 1; k bisected to machine precision",
                         Comparison::AtLeast, "reconstructed", "met",
                         "k_max = " + f(mu_rec.ray.k_max, 5) + ": stable for |d(wn)/wn| < " +
                             f(100.0 * kWnVariation * mu_rec.ray.k_max, 2) + " % and |d(zeta)/zeta| < " +
-                            f(100.0 * kZetaVariation * mu_rec.ray.k_max, 2) + " % (reading (a): " + f(mu_rec_a.ray.k_max, 5) +
-                            "); as printed k_max = " + f(mu_asp.ray.k_max, 5)});
-        for (auto [id, R, nm] : {std::tuple{"recon_mu_bracket", &mu_rec, "reading (b)"},
-                                 std::tuple{"recon_mu_bracket_inner", &mu_rec_a, "reading (a)"}}) {
+                            f(100.0 * kZetaVariation * mu_rec.ray.k_max, 2) + " %; as printed k_max = " + f(mu_asp.ray.k_max, 5)});
+        for (auto [id, R, nm] : {std::tuple{"recon_mu_bracket", &mu_rec, "reading (b)"}}) {
             const double ik = 1.0 / R->ray.k_max;
             const double lo = R->sweep.peak_lower, hi = R->sweep.peak_upper;
             // distance of 1/k_max outside [lower, upper]; 0 when inside

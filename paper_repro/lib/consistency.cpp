@@ -278,12 +278,13 @@ const IntegralReconstruction& integral_reconstruction() {
     static const IntegralReconstruction r = [] {
         IntegralReconstruction out;
         int best = -1;
-        for (double fc : {50.0, 100.0, 150.0, 200.0, 300.0})
+        const auto rank = [](const DesignScore& d) { return std::pair{d.met[kQcut] ? 0 : 1, d.track_nm}; };
+        for (double fc : {40.0, 50.0, 60.0, 80.0, 100.0, 200.0, 300.0})
             for (double ratio : {2.0, 5.0, 10.0}) {
                 out.candidates.push_back(score_design({fc, ratio, kInf, 0.1}, XWeight::Integral));
                 const DesignScore& d = out.candidates.back();
                 if (!d.ok || !d.met[kRobust] || !d.met[kSbelow6] || !d.met[kQdc]) continue;
-                if (best < 0 || d.track_nm < out.candidates[static_cast<std::size_t>(best)].track_nm)
+                if (best < 0 || rank(d) < rank(out.candidates[static_cast<std::size_t>(best)]))
                     best = static_cast<int>(out.candidates.size()) - 1;
             }
         if (best < 0) throw NumericalFailure("integral_reconstruction: no candidate is robustly stable with |S| <= 6 dB");

@@ -131,9 +131,10 @@ StateSpace classical_controller_minimal(const StateSpace& G, const StateSpace& K
 double box_abscissa_controller(const StateSpace& C, int n_wn, int n_zeta);
 
 /// The reconstructed design with integral action (ours): W_DOB1 of the family with an integrator
-/// (g_0 = ∞, ζ_z = 0.1) and W_x1 with integral action; among f_c ∈ {50, 100, 150, 200, 300} Hz and
-/// r ∈ {2, 5, 10}, the candidates that are robustly stable on the box grid, have |S| ≤ 6 dB and
-/// Q(0) = 0 dB are ranked by the Fig. 7 tracking error (smallest first). Computed once.
+/// (g_0 = ∞, ζ_z = 0.1) and W_x1 with integral action; among f_c ∈ {40, 50, 60, 80, 100, 200, 300} Hz
+/// and r ∈ {2, 5, 10}, the candidates that are robustly stable on the box grid, have |S| ≤ 6 dB and
+/// Q(0) = 0 dB are ranked: a Q cut-off of 50 ± 5 Hz first, then the Fig. 7 tracking error
+/// (smallest first). Computed once.
 struct IntegralReconstruction {
     DesignScore score;                 ///< outcomes of the selected candidate
     LoopShapingDesign dob;             ///< its DOB channel
