@@ -2,7 +2,7 @@
 # scenario), as-printed vs reconstructed design (ours), reading (b), with and without the DOB:
 # one panel per loop on one shared y-axis, the paper's |y - r| < 1 nm shaded, the step
 # transient before the error window greyed (it starts far below the axis and is clipped), the
-# reconstructed loops' constant step offset drawn with its value; bottom: running max |y - r|
+# reconstructed loops' disturbance-free step offset drawn with its value (integral action: ~0); bottom: running max |y - r|
 # from the window start. Numbers: gen_reconstructed -> recon_labels.gp.
 # Data: gen_reconstructed -> recon_step.dat (1 ms decimation of the 40 kHz run), recon_envelope.dat.
 data_dir = ARG1; out_file = ARG2
@@ -33,10 +33,10 @@ plot dat('recon_step.dat') u 1:3 w l ls 3 lw 1 dt 1 t sprintf("as printed, with 
      @band notitle, @edge
 plot dat('recon_step.dat') u 1:4 w l ls 4 lw 1 dt 1 t sprintf("reconstructed, without DOB: max |y - r| = %.2f nm", err_recon_nodob), \
      @band notitle, @edge, \
-     offset_recon_nodob w l lc rgb "#000000" lw 2 dt 2 t sprintf("step offset %.2f nm: the reconstructed L_x has no integrator (finite DC loop gain)", offset_recon_nodob)
+     offset_recon_nodob w l lc rgb "#000000" lw 2 dt 2 t sprintf("disturbance-free step offset after 2 s: %.2g nm", offset_recon_nodob)
 plot dat('recon_step.dat') u 1:5 w l ls 1 lw 1 dt 1 t sprintf("reconstructed, with DOB (b): max |y - r| = %.2f nm", err_recon_b), \
      @band notitle, @edge, \
-     offset_recon_b w l lc rgb "#000000" lw 2 dt 2 t sprintf("step offset %.2f nm (the same cause)", offset_recon_b)
+     offset_recon_b w l lc rgb "#000000" lw 2 dt 2 t sprintf("disturbance-free step offset after 2 s: %.2g nm", offset_recon_b)
 unset object 1
 set format x "%g"
 set xlabel "time [s]"
