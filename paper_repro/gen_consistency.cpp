@@ -205,11 +205,14 @@ int main(int argc, char** argv) {
         j["track_cut50_nm"] = track_cut50;
         j["q0_at_3db"] = q0_at_3db;
         j["corner_hz"] = fig7_setup().corner_hz;
+        // |Q(0)| >= 10^(-0.5/20) needs |L(0)| >= q/(1 - q); at |L_DOB(0)| = 3 dB, |K_inf(0)| >= that / 10^(3/20)
+        const double q_req = std::pow(10.0, -0.5 / 20.0), l_req = q_req / (1.0 - q_req), k_req = l_req / std::pow(10.0, 3.0 / 20.0);
+        j["l0_required"] = l_req;
+        j["kinf0_required_at_3db"] = k_req;
+        j["kinf0_at_3db"] = {{"min", kinf_lo}, {"max", kinf_hi}};
         ctx.write_data("consistency.json", j.dump(2) + "\n");
 
         // ------------------------------------------------ rows
-        // |Q(0)| >= 10^(-0.5/20) needs |L(0)| >= q/(1 - q); at |L_DOB(0)| = 3 dB, |K_inf(0)| >= that / 10^(3/20)
-        const double q_req = std::pow(10.0, -0.5 / 20.0), l_req = q_req / (1.0 - q_req), k_req = l_req / std::pow(10.0, 3.0 / 20.0);
         const std::string src = "consistency of the stated outcomes (sweep of ours)";
         const std::string grid = std::to_string(n_ok) + " designs of the family (consistency.hpp) at 1.1 gamma_min";
         ctx.claims.add({"consist_dc_identity", src + "; Eq. (10) at s = 0 (invariant)",

@@ -1,13 +1,21 @@
-// Tests of the reconstructed weight family (paper_repro/lib/reconstructed.hpp): the stated
-// intent it imposes by construction, checked numerically.
+// Tests of the reconstructed weight families (paper_repro/lib/reconstructed.hpp, consistency.hpp):
+// the stated intent they impose by construction, and the identities of the consistency analysis,
+// checked numerically.
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <limits>
 #include <numbers>
+#include <random>
 
+#include "analysis/freqresp.hpp"
 #include "case_study.hpp"
+#include "consistency.hpp"
 #include "core/error.hpp"
+#include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
+#include "synthesis/loop_shaping.hpp"
+#include "time_study.hpp"
 
 using namespace dobshape;
 using namespace dobshape::paper;
@@ -54,4 +62,157 @@ TEST_CASE("cutoff_hz of a first-order low pass", "[reconstructed]") {
 TEST_CASE("box_abscissa rejects a degenerate grid", "[reconstructed]") {
     const StateSpace k = StateSpace::gain(MatrixXd::Constant(1, 1, -0.1));
     CHECK_THROWS_AS(box_abscissa(k, nullptr, Fig3Reading::InnerLoop, 1, 3), InvalidArgument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The consistency analysis (paper_repro/lib/consistency.hpp): the identities of its derivation on
+// seeded random designs, the weight family, the reading-(b) controller with one copy of K_DOB.
+
+namespace {
+double max_re(const StateSpace& s) {
+    const VectorXcd p = s.poles();
+    double m = -std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
+    return m;
+}
+}  // namespace
+
+TEST_CASE("DC identity Q(0) = -L(0)/(1 - L(0)) on seeded random designs", "[reconstructed][consistency]") {
+    // Random lightly damped second-order plants and biproper lead/lag weights, designed at 1.1 gamma_min.
+    // Q(0) from the state-space Q-filter (Eq. 10) against the closed form from L(0) = K(0) G(0), with
+    // G(0) = k evaluated from the plant's coefficients (independent of the realization).
+    std::mt19937 rng(20240615);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    int designed = 0;
+    for (int trial = 0; trial < 12; ++trial) {
+        const double k = std::exp(std::log(0.1) + u(rng) * std::log(1e3)), wn = 50.0 + 2000.0 * u(rng),
+                     zeta = 0.002 + 0.3 * u(rng);
+        const TransferFunction g({k * wn * wn}, {1.0, 2.0 * zeta * wn, wn * wn});
+        const double z = 5.0 + 500.0 * u(rng), p = 5.0 + 5000.0 * u(rng), c = std::exp(std::log(0.01) + u(rng) * std::log(1e4));
+        const TransferFunction w({c, c * z}, {1.0, p});
+        LoopShapingOptions opt;
+        opt.gamma_factor = 1.1;
+        LoopShapingDesign d;
+        try {
+            d = ncfsyn(to_ss(g), to_ss(w), to_ss(TransferFunction({1.0}, {1.0})), opt);
+        } catch (const NumericalFailure&) {
+            continue;  // refused designs are not the subject here
+        }
+        ++designed;
+        const std::complex<double> zero(0.0, 0.0);
+        const std::complex<double> l0 = evalfr(d.K, zero)(0, 0) * k;
+        const std::complex<double> q0 = evalfr(q_filter(to_ss(g), d.K), zero)(0, 0);
+        // relative 1e-10: two evaluations at s = 0 of models of order <= 8 with condition numbers up to ~1e4
+        CHECK(std::abs(q0 + l0 / (1.0 - l0)) <= 1e-10 * (1.0 + std::abs(q0)));
+        CHECK(std::abs(l0.imag()) <= 1e-12 * (1.0 + std::abs(l0)));  // real at DC
+        CHECK(std::abs(q0) < 1.0);  // finite L(0): |Q(0)| != 1 ...
+        if (max_re(d.K) < 0.0) CHECK(l0.real() < 1.0);  // ... and a stable K needs L(0) < 1 for a stable loop
+    }
+    CHECK(designed >= 8);
+}
+
+TEST_CASE("family_w_dob1: 0 dB at the crossover, integral action gives Q(0) = 1 and S_DOB = 1 - Q", "[reconstructed][consistency]") {
+    const TransferFunction g = plant_tf();
+    for (double dc : {3.0, 20.0, std::numeric_limits<double>::infinity()}) {
+        const DobWeightParams p{80.0, 5.0, dc, 0.1};
+        const TransferFunction w = family_w_dob1(p);
+        const std::complex<double> jwc(0.0, 2.0 * std::numbers::pi * 80.0);
+        CHECK(std::abs(w(jwc) * g(jwc)) == Approx(1.0).epsilon(1e-12));  // Horner at |s| ~ 5e2
+        const Zpk z = to_zpk(w);
+        for (const auto& r : z.z) CHECK(r.real() < 0.0);  // minimum phase
+    }
+    // too small a DC gain for the corner ratio is refused
+    CHECK_THROWS_AS(family_w_dob1({50.0, 2.0, 0.5, 0.1}), InvalidArgument);
+    LoopShapingOptions opt;
+    opt.gamma_factor = kGammaFactor;
+    const StateSpace G = case_study().Gx;
+    const LoopShapingDesign d =
+        ncfsyn(G, to_ss(family_w_dob1({100.0, 10.0, std::numeric_limits<double>::infinity(), 0.1})), to_ss(w_dob2_tf()), opt);
+    // integrator in K: Q(0) = 1 (1e-10: rounding of the DC evaluation of an order-8 model)
+    CHECK(std::abs(evalfr(q_filter(G, d.K), {0.0, 0.0})(0, 0) - 1.0) < 1e-10);
+    const std::vector<double> w = {0.3, 3.0, 30.0, 300.0, 3000.0};
+    const auto S = freqresp(output_sensitivity(G, d.K), w);
+    const auto Q = freqresp(q_filter(G, d.K), w);
+    for (std::size_t i = 0; i < w.size(); ++i)
+        CHECK(std::abs(S[i](0, 0) - (1.0 - Q[i](0, 0))) <= 1e-9 * std::abs(S[i](0, 0)));  // two realizations
+}
+
+TEST_CASE("classical_controller_minimal: the transfer function of reading (b) with one copy of K_DOB", "[reconstructed][consistency]") {
+    const CaseStudy& cs = case_study();
+    const StateSpace& Kx = x_channel(XWeight::Printed).design.K;
+    LoopShapingOptions opt;
+    opt.gamma_factor = kGammaFactor;
+    const LoopShapingDesign d = ncfsyn(cs.Gx, cs.Wdob1, cs.Wdob2, opt);  // the printed weights: no integrator
+    const StateSpace C1 = dob_controller(cs.Gx, Kx, &d.K, Fig3Reading::Classical);
+    const StateSpace C2 = classical_controller_minimal(cs.Gx, Kx, d.K);
+    CHECK(C2.nx() == Kx.nx() + cs.Gx.nx() + d.K.nx());
+    CHECK(C1.nx() > C2.nx());
+    const std::vector<double> w = {1.0, 30.0, 500.0, 510.5, 2e3, 5e4};
+    const auto R1 = freqresp(C1, w), R2 = freqresp(C2, w);
+    for (std::size_t i = 0; i < w.size(); ++i)
+        for (Index c = 0; c < 2; ++c)  // relative 1e-8: two realizations with the stiff W_x1 pole at 1.2e7 rad/s
+            CHECK(std::abs(R1[i](0, c) - R2[i](0, c)) <= 1e-8 * std::abs(R1[i](0, c)));
+}
+
+TEST_CASE("an integral-action design of the family: closed loop stable by two routes, and why reading (b) needs one copy",
+          "[reconstructed][consistency]") {
+    const CaseStudy& cs = case_study();
+    const XChannel& xc = x_channel(XWeight::Integral);
+    LoopShapingOptions opt;
+    opt.gamma_factor = kGammaFactor;
+    const LoopShapingDesign d = ncfsyn(
+        cs.Gx, to_ss(family_w_dob1({60.0, 10.0, std::numeric_limits<double>::infinity(), 0.1})), to_ss(w_dob2_tf()), opt);
+    const StateSpace C = classical_controller_minimal(cs.Gx, xc.design.K, d.K);
+    // Route 1: eigenvalues of the loop of G and C.
+    const VectorXcd p1 = dob_closed_loop(cs.Gx, C).poles();
+    // Route 2: S_b = S_DOB S_x, so the closed-loop poles are those of the two channel loops.
+    const VectorXcd pa = output_sensitivity(cs.Gx, d.K).poles(), pb = output_sensitivity(cs.Gx, xc.design.K).poles();
+    REQUIRE(p1.size() == pa.size() + pb.size());
+    double worst = -1.0;
+    for (Index i = 0; i < p1.size(); ++i) {
+        CHECK(p1[i].real() < 0.0);
+        double best = std::numeric_limits<double>::infinity();
+        for (const VectorXcd* v : {&pa, &pb})
+            for (Index j = 0; j < v->size(); ++j) best = std::min(best, std::abs(p1[i] - (*v)[j]) / std::max(1.0, std::abs(p1[i])));
+        worst = std::max(worst, best);
+    }
+    CHECK(worst < 1e-6);  // pole sets agree: eigenvalues of different realizations, ~1e-9 relative measured
+    CHECK(max_re(output_sensitivity(cs.Gx, d.K)) < 0.0);
+    CHECK(max_re(output_sensitivity(cs.Gx, xc.design.K)) < 0.0);
+    // the same controller at 40 kHz: every eigenvalue of the sampled-data loop inside the unit circle
+    const SampledDataLoop loop(cs.Gx, discrete_controller(C).K);
+    const VectorXcd ev = loop.closed_loop().A.eigenvalues();
+    for (Index i = 0; i < ev.size(); ++i) CHECK(std::abs(ev[i]) < 1.0);
+    // dob_controller() forms two copies of K_DOB: their sum is unobservable, a closed-loop pole at s = 0
+    const StateSpace C2 = dob_controller(cs.Gx, xc.design.K, &d.K, Fig3Reading::Classical);
+    const VectorXcd p2 = dob_closed_loop(cs.Gx, C2).poles();
+    double nearest0 = std::numeric_limits<double>::infinity();
+    for (Index i = 0; i < p2.size(); ++i) nearest0 = std::min(nearest0, std::abs(p2[i]));
+    CHECK(nearest0 < 1e-6);
+}
+
+TEST_CASE("maximal_subsets keeps the sets not contained in another", "[reconstructed][consistency]") {
+    std::vector<DesignScore> v(4);
+    const auto set = [](DesignScore& d, std::initializer_list<int> os) {
+        d.ok = true;
+        for (int o : os) d.met[static_cast<std::size_t>(o)] = true;
+    };
+    set(v[0], {kEps, kQdc});
+    set(v[1], {kEps});           // contained in v[0]
+    set(v[2], {kTrack, kRobust});
+    set(v[3], {kEps, kQdc, kQcut});  // contains v[0]
+    const std::vector<unsigned> m = maximal_subsets(v);
+    REQUIRE(m.size() == 2);
+    CHECK(m[0] == ((1u << kEps) | (1u << kQdc) | (1u << kQcut)));
+    CHECK(m[1] == ((1u << kTrack) | (1u << kRobust)));
+}
+
+TEST_CASE("the reconstructed design with integral action meets what its selection requires", "[.slow][reconstructed]") {
+    const IntegralReconstruction& r = integral_reconstruction();
+    CHECK(r.score.ok);
+    CHECK(r.score.met[kRobust]);
+    CHECK(r.score.met[kSbelow6]);
+    CHECK(r.score.met[kQdc]);
+    const StateSpace C = classical_controller_minimal(case_study().Gx, r.x->design.K, r.dob.K);
+    CHECK(box_abscissa_controller(C, 21, 11) < 0.0);  // a denser grid of the box than the selection's
 }
