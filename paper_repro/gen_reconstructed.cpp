@@ -1,5 +1,7 @@
-// gen_reconstructed: a reconstructed design (ours, NOT the paper's), run through the same
-// pipeline as the as-printed design, beside it: eps_max (Eq. 5), L_DOB DC gain and bandwidth,
+// gen_reconstructed: a reconstructed design (ours, NOT the paper's), with integral action in both
+// weights (integral_reconstruction(), consistency.hpp; reading (b) realized with one copy of K_DOB,
+// classical_controller_minimal()), run through the same pipeline as the as-printed design,
+// beside it: eps_max (Eq. 5), L_DOB low-frequency gain and bandwidth,
 // L_x crossover, the Q-filter (Eq. 10) DC gain and cut-off, the output-sensitivity peak for
 // both readings of Fig. 3, and robust stability over the parameter box of Sec. 4 (wn +-15 %,
 // zeta +-5 %) checked directly by closed-loop eigenvalues on a grid of the box (not mu).
@@ -215,7 +217,7 @@ int main(int argc, char** argv) {
         ctx.claims.add({"recon_ldob_bandwidth_hz", src + "; Sec. 3", "bandwidth of L_DOB (0 dB crossover, as ld_bandwidth_hz)", "Hz",
                         50.0, ir.score.ldob_bw_hz, 5.0, "'50Hz' read to the tens digit: half a unit", Comparison::Within,
                         "reconstructed", "not met",
-                        "chosen for the tracking error among the robust candidates (consist_track_with_qcut50)"});
+                        "the selection targets the Q cut-off (recon_q_cutoff_hz), not this bandwidth"});
         ctx.claims.add({"recon_lx_crossover_hz", src + "; Sec. 3", "0 dB crossover of L_x", "Hz", 100.0, ir.score.lx_bw_hz,
                         5.0, "'100Hz' read to two significant digits: half a unit", Comparison::Within, "reconstructed",
                         "met", "imposed by the weight family (gain set at 100 Hz, integrator below)"});
@@ -224,8 +226,9 @@ int main(int argc, char** argv) {
                         note(asp.q_dc_db, 2) + " dB. The integrator in W_DOB1 puts one in K_DOB, so L(0) is infinite and "
                         "Q(0) = -L(0)/(1 - L(0)) = 1 (consist_integral_q0)"});
         ctx.claims.add({"recon_q_cutoff_hz", src + "; Fig. 5", "-3 dB cut-off of the Q-filter", "Hz", 50.0, rec.q_cut, 5.0,
-                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed", "not met",
-                        note(asp.q_cut, 1) + " Hz; a 50 Hz cut-off costs tracking error (consist_track_with_qcut50)"});
+                        "'50Hz' read to the tens digit: half a unit", Comparison::Within, "reconstructed", "met",
+                        note(asp.q_cut, 1) + " Hz; the selection prefers this cut-off, which costs tracking error "
+                        "(consist_track_with_qcut50)"});
         for (auto [id, v, va, rd] : {std::tuple{"recon_s_peak_db_a", rec.s_a, asp.s_a, "(a) inner loop"},
                                      std::tuple{"recon_s_peak_db_b", rec.s_b, asp.s_b, "(b) classical"}})
             ctx.claims.add({id, src + "; Fig. 8", std::string("peak of the output sensitivity, Fig. 3 reading ") + rd, "dB",
