@@ -216,3 +216,24 @@ TEST_CASE("the reconstructed design with integral action meets what its selectio
     const StateSpace C = classical_controller_minimal(case_study().Gx, r.x->design.K, r.dob.K);
     CHECK(box_abscissa_controller(C, 21, 11) < 0.0);  // a denser grid of the box than the selection's
 }
+
+TEST_CASE("the full consistency grid keeps the default grid's conclusions", "[.slow][consistency]") {
+    // 2520 designs (several minutes): the forensics rows of gen_consistency, recomputed on the full grid.
+    const ConsistencySweep sw = consistency_sweep(SweepSize::Full);
+    int ok = 0;
+    double best_track = std::numeric_limits<double>::infinity(), best_q0_at_3db = -std::numeric_limits<double>::infinity();
+    int min_order = 1000;
+    for (const DesignScore& d : sw.designs) {
+        if (!d.ok) continue;
+        ++ok;
+        best_track = std::min(best_track, d.track_nm);
+        if (d.met[kLdobDc]) best_q0_at_3db = std::max(best_q0_at_3db, d.q_dc_db);
+        min_order = std::min(min_order, d.q_order);
+    }
+    INFO("designs ok " << ok << ", best tracking " << best_track << " nm, best Q(0) at 3 dB " << best_q0_at_3db
+                       << " dB, smallest Q order " << min_order);
+    CHECK(ok > 1000);
+    CHECK(best_track > 1.0);           // consist_track_best
+    CHECK(best_q0_at_3db < -0.5);      // consist_q0_with_ldob_3db
+    CHECK(min_order != 4);             // consist_q_order
+}
