@@ -7,9 +7,11 @@
 // consistency.json, and the rows consist_*: the identities of the derivation checked on the
 // designs (invariant) and the paper's outcome pairs tested on the sweep (forensics).
 //
-// Default grid: 48 designs (~0.15 s each). DOBSHAPE_CONSISTENCY_FULL=1 runs the full grid
-// (2520 designs, several minutes); the rows are then computed on it (the expected verdicts were
-// reviewed on the default grid).
+// Default grid: 48 designs, ~0.2 s of CPU each (design, Q analysis, H-inf norm, box grid, one 10 s
+// run at 40 kHz); with the Fig. 7 calibration about 15 s of CPU, measured on a loaded 2-core machine.
+// DOBSHAPE_CONSISTENCY_FULL=1 runs the full grid (2520 designs, several minutes); the rows are then
+// computed on it (the expected verdicts were reviewed on the default grid; the [.slow] test
+// "the full consistency grid keeps the default grid's conclusions" checks the forensics rows' sense on it).
 #include <algorithm>
 #include <cmath>
 #include <complex>
