@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
             const double eps_gs = ncf_margin(append(d.Gs, pd.x.Gs)).eps_max;
             const QFilterAnalysis qa = analyze_q_filter(cs.Gx, d.K);
             const hy::CoefficientMatch cm = hy::q_coefficients_against_printed(qa.minimal.sys);
-            const StateSpace Cb = hy::classical_reading_single_copy(cs.Gx, pd.x.K, d.K);
+            const StateSpace Cb = dob_controller(cs.Gx, pd.x.K, &d.K, Fig3Reading::Classical);
             const StateSpace Ca = dob_controller(cs.Gx, pd.x.K, &d.K, Fig3Reading::InnerLoop);
             const hy::SensitivityNumbers sb = hy::sensitivity_numbers(Cb), sa = hy::sensitivity_numbers(Ca);
             const hy::TrackingNumbers tb = hy::tracking_numbers(Cb, sc, fig7.t_steady, primary);

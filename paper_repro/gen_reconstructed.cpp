@@ -1,6 +1,6 @@
 // gen_reconstructed: a reconstructed design (ours, NOT the paper's), with integral action in both
-// weights (integral_reconstruction(), consistency.hpp; reading (b) realized with one copy of K_DOB,
-// classical_controller_minimal()), run through the same pipeline as the as-printed design,
+// weights (integral_reconstruction(), consistency.hpp; reading (b) realized by dob_controller() with
+// one copy of K_DOB), run through the same pipeline as the as-printed design,
 // beside it: eps_max (Eq. 5), L_DOB low-frequency gain and bandwidth,
 // L_x crossover, the Q-filter (Eq. 10) DC gain and cut-off, the output-sensitivity peak for
 // both readings of Fig. 3, and robust stability over the parameter box of Sec. 4 (wn +-15 %,
@@ -153,7 +153,7 @@ int main(int argc, char** argv) {
         } r{ir.dob, ir.x->design};
         const PaperDesign& pd = paper_design();
         const CaseStudy& cs0 = case_study();
-        const StateSpace K_rec_b_min = classical_controller_minimal(cs0.Gx, r.x.K, r.dob.K);
+        const StateSpace K_rec_b_min = dob_controller(cs0.Gx, r.x.K, &r.dob.K, Fig3Reading::Classical);
         Outcomes rec{};
         rec.eps = ir.score.eps;
         // L_DOB has an integrator: its gain at 0.01 Hz instead of the (infinite) DC gain
@@ -249,7 +249,8 @@ int main(int argc, char** argv) {
                             note(va, 4) + " rad/s (" + (va > 0.0 ? "unstable" : "stable") + " somewhere on the grid)" +
                                 (std::string(id) == "recon_rs_box_a"
                                      ? std::string("; reading (a) with integrators in both channels: two integrators in parallel behind one "
-                                                   "output, one of their combinations unobservable at s = 0")
+                                                   "output, one of their combinations unobservable at s = 0 (a mode of this realization: a minimal one "
+                                                   "needs one integrator)")
                                      : std::string())});
 
         // ------------------------------------------------------------ Fig. 7 conditions (40 kHz)

@@ -56,27 +56,16 @@ TEST_CASE("printed-Q classical DOB equals Eq. (15) evaluated directly", "[hypoth
     CHECK(abscissa(dob_closed_loop(case_study().Gx, C)) < 0.0);
 }
 
-TEST_CASE("reading (b) with one copy of K_DOB equals dob_controller's", "[hypotheses]") {
+TEST_CASE("reading (b) with an integrating K_DOB: one copy, an asymptotically stable loop", "[hypotheses]") {
     const CaseStudy& cs = case_study();
     const PaperDesign& pd = paper_design();
-    const StateSpace C1 = hy::classical_reading_single_copy(cs.Gx, pd.x.K, pd.dob.K);
-    const StateSpace C2 = dob_controller(cs.Gx, pd.x.K, &pd.dob.K, Fig3Reading::Classical);
-    CHECK(C1.nx() == cs.Gx.nx() + pd.x.K.nx() + pd.dob.K.nx());
-    const FrequencyResponse f1(C1), f2(C2);
-    // the same transfer function realized two ways: evaluating (jwI - A)^-1 of realizations whose
-    // poles span 0.1 rad/s (W_x1) to 1.2e7 rad/s costs eps x their ratio, ~1e-8 relative at the
-    // lowest frequency (observed 1.7e-9 at 0.01 Hz, 1e-10 at the mode)
-    for (const double fz : {0.01, 1.0, 30.0, 81.25, 500.0, 1e4}) {
-        const MatrixXcd a = f1.at(kTwoPi * fz), b = f2.at(kTwoPi * fz);
-        for (Index j = 0; j < 2; ++j) CHECK(std::abs(a(0, j) - b(0, j)) <= 1e-8 * std::abs(b(0, j)));
-    }
-    // with an integrator in K_DOB the single-copy loop is asymptotically stable
     LoopShapingOptions opt;
     opt.gamma_factor = kGammaFactor;
     const auto variants = hy::integral_w_dob1_variants();
     const LoopShapingDesign d = ncfsyn(cs.Gx, to_ss(variants.front().w), cs.Wdob2, opt);
-    CHECK(abscissa(dob_closed_loop(cs.Gx, hy::classical_reading_single_copy(cs.Gx, pd.x.K, d.K))) < 0.0);
-    CHECK_THROWS_AS(hy::classical_reading_single_copy(cs.G, pd.x.K, pd.dob.K), InvalidArgument);
+    const StateSpace C = dob_controller(cs.Gx, pd.x.K, &d.K, Fig3Reading::Classical);
+    CHECK(C.nx() == cs.Gx.nx() + pd.x.K.nx() + d.K.nx());
+    CHECK(abscissa(dob_closed_loop(cs.Gx, C)) < 0.0);
 }
 
 TEST_CASE("the coefficient comparison returns 0 half-units on the printed Q itself", "[hypotheses]") {

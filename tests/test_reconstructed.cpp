@@ -137,21 +137,26 @@ TEST_CASE("family_w_dob1: 0 dB at the crossover, integral action gives Q(0) = 1 
         CHECK(std::abs(S[i](0, 0) - (1.0 - Q[i](0, 0))) <= 1e-9 * std::abs(S[i](0, 0)));  // two realizations
 }
 
-TEST_CASE("classical_controller_minimal: the transfer function of reading (b) with one copy of K_DOB", "[reconstructed][consistency]") {
+TEST_CASE("dob_controller, reading (b): one copy of K_DOB, the transfer function of (1 - K_DOB G) u_x + K_DOB y",
+          "[reconstructed][consistency]") {
     const CaseStudy& cs = case_study();
     const StateSpace& Kx = x_channel(XWeight::Printed).design.K;
     LoopShapingOptions opt;
     opt.gamma_factor = kGammaFactor;
     const LoopShapingDesign d = ncfsyn(cs.Gx, cs.Wdob1, cs.Wdob2, opt);  // the printed weights: no integrator
-    const StateSpace C1 = dob_controller(cs.Gx, Kx, &d.K, Fig3Reading::Classical);
-    const StateSpace C2 = classical_controller_minimal(cs.Gx, Kx, d.K);
-    CHECK(C2.nx() == Kx.nx() + cs.Gx.nx() + d.K.nx());
-    CHECK(C1.nx() > C2.nx());
+    const StateSpace C = dob_controller(cs.Gx, Kx, &d.K, Fig3Reading::Classical);
+    CHECK(C.nx() == Kx.nx() + cs.Gx.nx() + d.K.nx());
+    // independent route: the law evaluated from the three factors' own frequency responses,
+    // u = (1 - K G) K_x (y - r) + K y, i.e. the columns [-(1 - K G) K_x, (1 - K G) K_x + K]
     const std::vector<double> w = {1.0, 30.0, 500.0, 510.5, 2e3, 5e4};
-    const auto R1 = freqresp(C1, w), R2 = freqresp(C2, w);
-    for (std::size_t i = 0; i < w.size(); ++i)
-        for (Index c = 0; c < 2; ++c)  // relative 1e-8: two realizations with the stiff W_x1 pole at 1.2e7 rad/s
-            CHECK(std::abs(R1[i](0, c) - R2[i](0, c)) <= 1e-8 * std::abs(R1[i](0, c)));
+    const auto R = freqresp(C, w), Rk = freqresp(d.K, w), Rg = freqresp(cs.Gx, w), Rx = freqresp(Kx, w);
+    for (std::size_t i = 0; i < w.size(); ++i) {
+        const std::complex<double> k = Rk[i](0, 0), g = Rg[i](0, 0), kx = Rx[i](0, 0);
+        const std::complex<double> ur = -(1.0 - k * g) * kx, uy = (1.0 - k * g) * kx + k;
+        // relative 1e-8: products of responses of realizations with poles from 0.1 to 1.2e7 rad/s
+        CHECK(std::abs(R[i](0, 0) - ur) <= 1e-8 * std::abs(ur));
+        CHECK(std::abs(R[i](0, 1) - uy) <= 1e-8 * std::abs(uy));
+    }
 }
 
 TEST_CASE("an integral-action design of the family: closed loop stable by two routes, and why reading (b) needs one copy",
@@ -162,7 +167,7 @@ TEST_CASE("an integral-action design of the family: closed loop stable by two ro
     opt.gamma_factor = kGammaFactor;
     const LoopShapingDesign d = ncfsyn(
         cs.Gx, to_ss(family_w_dob1({60.0, 10.0, std::numeric_limits<double>::infinity(), 0.1})), to_ss(w_dob2_tf()), opt);
-    const StateSpace C = classical_controller_minimal(cs.Gx, xc.design.K, d.K);
+    const StateSpace C = dob_controller(cs.Gx, xc.design.K, &d.K, Fig3Reading::Classical);
     // Route 1: eigenvalues of the loop of G and C.
     const VectorXcd p1 = dob_closed_loop(cs.Gx, C).poles();
     // Route 2: S_b = S_DOB S_x, so the closed-loop poles are those of the two channel loops.
@@ -183,8 +188,14 @@ TEST_CASE("an integral-action design of the family: closed loop stable by two ro
     const SampledDataLoop loop(cs.Gx, discrete_controller(C).K);
     const VectorXcd ev = loop.closed_loop().A.eigenvalues();
     for (Index i = 0; i < ev.size(); ++i) CHECK(std::abs(ev[i]) < 1.0);
-    // dob_controller() forms two copies of K_DOB: their sum is unobservable, a closed-loop pole at s = 0
-    const StateSpace C2 = dob_controller(cs.Gx, xc.design.K, &d.K, Fig3Reading::Classical);
+    // why one copy: the expanded form (1 - K_DOB G) u_x + K_DOB y holds two copies of K_DOB; their
+    // sum is unobservable, and with the integrator it is a closed-loop pole at s = 0
+    MatrixXd E(1, 2), Py(1, 2);
+    E << -1.0, 1.0;
+    Py << 0.0, 1.0;
+    const StateSpace ux = series(StateSpace::gain(E), xc.design.K);
+    const StateSpace one_minus_KG = parallel(StateSpace::gain(MatrixXd::Identity(1, 1)), negate(series(cs.Gx, d.K)));
+    const StateSpace C2 = parallel(series(ux, one_minus_KG), series(StateSpace::gain(Py), d.K));
     const VectorXcd p2 = dob_closed_loop(cs.Gx, C2).poles();
     double nearest0 = std::numeric_limits<double>::infinity();
     for (Index i = 0; i < p2.size(); ++i) nearest0 = std::min(nearest0, std::abs(p2[i]));
@@ -213,7 +224,7 @@ TEST_CASE("the reconstructed design with integral action meets what its selectio
     CHECK(r.score.met[kRobust]);
     CHECK(r.score.met[kSbelow6]);
     CHECK(r.score.met[kQdc]);
-    const StateSpace C = classical_controller_minimal(case_study().Gx, r.x->design.K, r.dob.K);
+    const StateSpace C = dob_controller(case_study().Gx, r.x->design.K, &r.dob.K, Fig3Reading::Classical);
     CHECK(box_abscissa_controller(C, 21, 11) < 0.0);  // a denser grid of the box than the selection's
 }
 

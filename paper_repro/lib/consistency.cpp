@@ -31,19 +31,6 @@ double max_real_pole(const StateSpace& sys) {
 }
 }  // namespace
 
-StateSpace classical_controller_minimal(const StateSpace& G, const StateSpace& K_x, const StateSpace& K_dob) {
-    // (1 - K_DOB G) u_x + K_DOB y = u_x + K_DOB (y - G u_x): one copy each of K_x, G and K_DOB.
-    // M: [r; y] -> [u_x; y] with u_x = K_x (y - r);  N: [u_x; y] -> u_x + K_DOB (y - G u_x).
-    MatrixXd E(1, 2), Py(1, 2), P1(1, 2);
-    E << -1.0, 1.0;
-    Py << 0.0, 1.0;
-    P1 << 1.0, 0.0;
-    const StateSpace M = vstack(series(StateSpace::gain(E), K_x), StateSpace::gain(Py));
-    const StateSpace innov = hstack(negate(G), StateSpace::gain(MatrixXd::Identity(1, 1)));  // y - G u_x
-    const StateSpace N = parallel(StateSpace::gain(P1), series(innov, K_dob));
-    return series(M, N);
-}
-
 double box_abscissa_controller(const StateSpace& C, int n_wn, int n_zeta) {
     if (n_wn < 2 || n_zeta < 2) throw InvalidArgument("box_abscissa_controller: need at least 2 grid points per parameter");
     const PlantParameters p0;
@@ -183,8 +170,8 @@ DesignScore score_design(const DobWeightParams& p, XWeight x, int box_n) {
         s.lx_bw_hz = xc.crossover_hz;
         s.kinf_dc = std::abs(evalfr(d.K_inf, zero)(0, 0));
         s.l0 = integral ? -kInf : evalfr(series(d.K, cs.Gx), zero)(0, 0).real();
-        const StateSpace C = classical_controller_minimal(cs.Gx, xc.design.K, d.K);
-        // nominal stability by two routes: the loop of G and the minimal controller, and the two
+        const StateSpace C = dob_controller(cs.Gx, xc.design.K, &d.K, Fig3Reading::Classical);
+        // nominal stability by two routes: the loop of G and the controller (one copy of K_DOB), and the two
         // channel loops whose characteristic polynomials multiply to it (dob.hpp, reading (b))
         const double a_loop = max_real_pole(dob_closed_loop(cs.Gx, C));
         const double a_chan = std::max(max_real_pole(output_sensitivity(cs.Gx, d.K)),

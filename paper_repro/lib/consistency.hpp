@@ -118,13 +118,6 @@ ConsistencySweep consistency_sweep(SweepSize size);
 /// are not strictly contained in another design's mask, sorted by size (largest first).
 std::vector<unsigned> maximal_subsets(const std::vector<DesignScore>& designs);
 
-/// The controller u = C [r; y] of reading (b) of Fig. 3 in minimal form. dob_controller()
-/// realizes (1 − K_DOB G) K_x (y − r) + K_DOB y with two copies of K_DOB, whose sum
-/// (x₁ + x₂) is unobservable from u; with an integrator in K_DOB that hidden copy is a closed-loop
-/// mode at s = 0 exactly (the transfer functions are not affected: the closed-loop characteristic
-/// polynomial is that of the DOB loop times that of the K_x loop). Realized here as
-/// u = u_x + K_DOB (y − G u_x), the same transfer functions with one copy each of K_x, G, K_DOB.
-StateSpace classical_controller_minimal(const StateSpace& G, const StateSpace& K_x, const StateSpace& K_dob);
 
 /// Largest real part of the closed-loop poles of a fixed controller C (inputs [r; y]) over an
 /// n_wn x n_zeta grid of the box ω_n ∈ [0.85, 1.15] ω_n0, ζ ∈ [0.95, 1.05] ζ_0 (Sec. 4).

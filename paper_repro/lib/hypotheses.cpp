@@ -49,20 +49,6 @@ StateSpace printed_q_classical_controller() {
 }
 //! [printed_q_controller]
 
-StateSpace classical_reading_single_copy(const StateSpace& G, const StateSpace& K_x, const StateSpace& K_dob) {
-    if (G.nu() != 1 || G.ny() != 1 || K_x.nu() != 1 || K_x.ny() != 1 || K_dob.nu() != 1 || K_dob.ny() != 1)
-        throw InvalidArgument("classical_reading_single_copy: SISO plant and controllers only");
-    MatrixXd E(1, 2), Py(1, 2), Pux(1, 2);
-    E << -1.0, 1.0;
-    Py << 0.0, 1.0;
-    Pux << 1.0, 0.0;
-    const StateSpace ux = series(StateSpace::gain(E, G.Ts), K_x);            // [r; y] -> u_x
-    const StateSpace v = vstack(ux, StateSpace::gain(Py, G.Ts));              // [r; y] -> [u_x; y]
-    const StateSpace innov = hstack(negate(G), StateSpace::gain(MatrixXd::Identity(1, 1), G.Ts));  // y - G u_x
-    const StateSpace w = parallel(StateSpace::gain(Pux, G.Ts), series(innov, K_dob));  // u_x + K (y - G u_x)
-    return series(v, w);
-}
-
 StateSpace sensitivity_of_controller(const StateSpace& controller) {
     const StateSpace cl = dob_closed_loop(case_study().Gx, controller);
     return StateSpace(cl.A, cl.B.col(1), cl.C.row(0), cl.D.block(0, 1, 1, 1), cl.Ts);

@@ -17,12 +17,8 @@
 ///    \f$ Q = -L/(1 - L) \to 1 \f$ as \f$ |L(0)| \to \infty \f$). The printed W_DOB1 has a complex pole
 ///    pair (|p| = 505.5 rad/s, ζ = 0.77), so "its slowest pole moved to 0" has no unique
 ///    meaning; integral_w_dob1_variants() lists the changes tried and why.
-///    In reading (b) dob_controller() realizes \f$ (1 - K_{DOB} G) u_x + K_{DOB} y \f$ with two copies
-///    of K_DOB; with an integrator in K_DOB the two copies give a closed-loop mode at s = 0
-///    that cancels in every transfer function but is not asymptotically stable (a double
-///    integrator in the controller, one combination of which is hidden). The equivalent
-///    single-copy form \f$ u = u_x + K_{DOB}(y - G_x u_x) \f$ (classical_reading_single_copy()) has
-///    one copy each of K_x, G_x and K_DOB, and is used for such K_DOB.
+///    In reading (b) dob_controller() realizes \f$ u = u_x + K_{DOB}(y - G_x u_x) \f$ with one copy
+///    each of K_x, G_x and K_DOB, so an integrating K_DOB leaves no hidden mode at s = 0.
 ///
 /// Every loop is evaluated exactly like the paper's loops in gen_fig7, gen_fig8, gen_fig9:
 /// tracking error on the calibrated Fig. 7 scenario at 40 kHz (time_study.hpp), output
@@ -44,10 +40,6 @@ namespace dobshape::paper::hypotheses {
 /// (inputs [r; y], output u; positive feedback).
 StateSpace printed_q_classical_controller();
 
-/// Reading (b) of Fig. 3 realized with one copy each of K_x, G and K_DOB:
-/// u = u_x + K_DOB (y − G u_x), u_x = K_x (y − r) (the same transfer function as
-/// dob_controller(G, K_x, &K_dob, Fig3Reading::Classical)). \throws InvalidArgument unless SISO.
-StateSpace classical_reading_single_copy(const StateSpace& G, const StateSpace& K_x, const StateSpace& K_dob);
 
 /// The output sensitivity d_out → y of a controller [r; y] → u in the loop with G_x.
 StateSpace sensitivity_of_controller(const StateSpace& controller);

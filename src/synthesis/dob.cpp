@@ -44,12 +44,17 @@ StateSpace dob_controller(const StateSpace& G, const StateSpace& K_x, const Stat
     StateSpace ux = series(err, K_x);  // u_x = K_x (y − r)
     if (K_dob == nullptr) return ux;
     if (K_dob->nu() != ny || K_dob->ny() != nu) throw InvalidArgument("dob_controller: K_DOB has the wrong dimensions");
-    const StateSpace udob = series(pick_y, *K_dob);  // K_DOB y
-    if (reading == Fig3Reading::InnerLoop) return parallel(ux, udob);
-    // Classical: (I − K_DOB G) u_x + K_DOB y
-    const StateSpace one_minus_KG =
-        parallel(StateSpace::gain(MatrixXd::Identity(nu, nu), G.Ts), negate(series(G, *K_dob)));
-    return parallel(series(ux, one_minus_KG), udob);
+    if (reading == Fig3Reading::InnerLoop) return parallel(ux, series(pick_y, *K_dob));  // u_x + K_DOB y
+    // Classical: u = (I − K_DOB G) u_x + K_DOB y, realized as u = u_x + K_DOB (y − G u_x) so that
+    // K_DOB appears once. The expanded sum (I − K_DOB G) u_x + K_DOB y holds two copies of K_DOB;
+    // with an integrating K_DOB (a weight pole at s = 0) the difference of the copies is a hidden
+    // mode at s = 0 that no state-space check can tell from instability.
+    MatrixXd Pux(nu, nu + ny);
+    Pux << MatrixXd::Identity(nu, nu), MatrixXd::Zero(nu, ny);
+    const StateSpace ux_y = vstack(ux, pick_y);  // [r; y] → [u_x; y]
+    const StateSpace innovation = hstack(negate(G), StateSpace::gain(MatrixXd::Identity(ny, ny), G.Ts));  // y − G u_x
+    const StateSpace u = parallel(StateSpace::gain(Pux, G.Ts), series(innovation, *K_dob));
+    return series(ux_y, u);
 }
 //! [dob_controller]
 
