@@ -670,13 +670,13 @@ struct LowerSearch {
         }
     }
 
-    /// The exhaustive search (fallback and ground truth). Two real blocks and nothing else: the
+    /// The exhaustive search (fallback, and with MuOptions::exhaustive_lower the reference search). Two real blocks and nothing else: the
     /// whole boundary of the box (exhaustive up to the scan resolution). Otherwise grid_search()
     /// (the grid is complete for up to two grid dimensions, i.e. real values + complex phases
     /// ≤ 3, at full resolution; above, the grid is thinned to a budget of 2e5 eigenproblems
     /// (2e4 for the default fallback) and the search is a heuristic; beyond even 2 points per
     /// dimension only the local searches run), then coordinate-wise crossing searches from the best
-    /// point (two passes). \p full: the resolution of MuOptions::boundary_points; otherwise a
+    /// point (up to 12 passes while they gain, 2 in the default fallback). \p full: the resolution of MuOptions::boundary_points; otherwise a
     /// quarter of it (the default fallback).
     void exhaustive(const CM& D0, int npts, bool full) {
         std::vector<std::size_t> rb;
@@ -706,7 +706,12 @@ struct LowerSearch {
         while (gdim > 0 && ngrid > 2 && pts(ngrid) > budget) --ngrid;
         if (pts(ngrid) <= budget) grid_search(D0, ngrid, 2 * npts);
         else if (s.has_complex()) phase_scan(D0, npts);  // too many dimensions for a grid: local searches only
-        for (int pass = 0; pass < 2 && best.bound > 0.0; ++pass) certify_local(CM(best.Delta * best.bound), npts);
+        // coordinate-wise ascent on the set of real eigenvalues: passes while they gain
+        for (int pass = 0; pass < (full ? 12 : 2) && best.bound > 0.0; ++pass) {
+            const double before = best.bound;
+            certify_local(CM(best.Delta * best.bound), npts);
+            if (!(best.bound > before * (1.0 + 1e-13))) break;
+        }
     }
 };
 

@@ -64,14 +64,16 @@ struct ScalingProblem {
             const Block& b = s.blocks[bi];
             const Index o = off[bi], r = b.size;
             if (is_scalar_type(b.type)) {
-                for (Index a = 0; a < r; ++a) L(o + a, o + a) = std::exp(th(k++));
+                // |log l| ≤ 150: D spans at most 1e±130, so the normalized certificate neither
+                // underflows nor overflows (the search is flat beyond)
+                for (Index a = 0; a < r; ++a) L(o + a, o + a) = std::exp(std::clamp(th(k++), -150.0, 150.0));
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
                         L(o + a, o + c) = cd(th(k), th(k + 1));
                         k += 2;
                     }
             } else {
-                const double e = std::exp(th(k++));
+                const double e = std::exp(std::clamp(th(k++), -150.0, 150.0));
                 for (Index a = 0; a < r; ++a) L(o + a, o + a) = e;
             }
             if (use_g && b.type == BlockType::RealScalar) {
@@ -401,6 +403,7 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
             }
         }
     }
+    const VectorXd th_start = th;
     const double lk = lower_known / sc;
     const double stop = lower_known > 0.0 ? lk * lk * (1.0 + o.gap_tol) * (1.0 + o.gap_tol) : -1e300;
     int iters = 0;
@@ -411,19 +414,24 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
         lam = minimize_scalings(P, th, o, stop, iters, warm_used);
         if (!(lam < before - 1e-3 * std::abs(before))) break;
     }
-    CM L, Gt;
-    P.unpack(th, L, Gt);
-    // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
-    const CM D = L * L.adjoint();
-    const CM G = L * Gt * L.adjoint();
-    const double dmax = D.diagonal().real().maxCoeff();
-    r.D = MatrixXcd(D) / dmax;
-    r.G = sc * MatrixXcd(G) / dmax;
-    r.D = 0.5 * (r.D + r.D.adjoint()).eval();
-    r.G = 0.5 * (r.G + r.G.adjoint()).eval();
-    // the bound is the independent evaluation of the returned certificate (the same routine
-    // as mu_upper_from_certificate), not the optimizer's value
-    const double b2 = certificate_beta2(M, s, r.D, r.G);
+    auto certificate = [&](const VectorXd& x) {
+        CM L, Gt;
+        P.unpack(x, L, Gt);
+        // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
+        const CM D = L * L.adjoint();
+        const CM G = L * Gt * L.adjoint();
+        const double dmax = D.diagonal().real().maxCoeff();
+        r.D = MatrixXcd(D) / dmax;
+        r.G = sc * MatrixXcd(G) / dmax;
+        r.D = 0.5 * (r.D + r.D.adjoint()).eval();
+        r.G = 0.5 * (r.G + r.G.adjoint()).eval();
+        // the bound is the independent evaluation of the returned certificate (the same
+        // routine as mu_upper_from_certificate), not the optimizer's value
+        return certificate_beta2(M, s, r.D, r.G);
+    };
+    double b2 = certificate(th);
+    // a D that the evaluation cannot factor (numerically singular): the start certificate
+    if (!std::isfinite(b2)) b2 = certificate(th_start);
     if (!std::isfinite(b2)) throw NumericalFailure("mu upper bound: the scalings found do not give a finite certificate");
     r.bound = std::sqrt(std::max(b2, 0.0));
     r.lmi_max_eig = sc * sc * (lam - std::max(lam, 0.0));
