@@ -99,16 +99,16 @@ void slicot(const MuProblem& p) {
 }
 #else
 // Recorded reference (no libslicot in this build): Debian bookworm libslicot-dev
-// 5.0+20101122-4 with its reference BLAS/LAPACK, a C driver calling ab13md_ with FACT = 'N' on
-// the same matrices (AB13MD's example: 200 calls; random problems: 20 seeded matrices per size,
-// alternating real/complex scalars), mean wall time per call, measured on the development
-// machine (2 cores, loaded by other jobs) next to this bench's mu_upper_* numbers.
+// 5.0+20101122-4 (reference BLAS/LAPACK), linked into this bench (DOBSHAPE_HAVE_SLICOT) and
+// timed by the same runner on the same matrices, one after the other, on the development
+// machine (2 cores shared with other jobs, load average ~4.5): median per call.
 struct PrintReference {
     PrintReference() {
         std::fprintf(stderr,
-                     "bench_mu: libslicot not found, AB13MD not timed here. Recorded reference (libslicot-dev "
-                     "5.0, reference BLAS/LAPACK, C driver, same machine as mu_upper_*): example 39 ms; "
-                     "random mixed n = 4: 13 ms, 6: 43 ms, 8: 115 ms, 10: 195 ms per call.\n");
+                     "bench_mu: libslicot not found, AB13MD not timed here. Recorded side by side (libslicot-dev "
+                     "5.0, same runner, same matrices, loaded 2-core machine), AB13MD vs mu_upper_*: example "
+                     "21.7 vs 19.0 ms; random mixed n = 4: 10.8 vs 19.6 ms, 6: 22.7 vs 59.7 ms, 8: 47.9 vs 73.0 ms, "
+                     "10: 76.9 vs 164 ms per call.\n");
     }
 } print_reference;
 #endif
