@@ -8,6 +8,7 @@
 #include <string>
 
 #include "linalg/balance.hpp"
+#include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
 #include "linalg/schur.hpp"
 
@@ -58,7 +59,7 @@ Residual residual(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q, const
 
 /// Spectral abscissa max Re λ(M); +inf when the eigenvalue iteration fails.
 double abscissa(const MatrixXd& M) {
-    Eigen::EigenSolver<MatrixXd> es(M, false);
+    dense::EigenSolver<MatrixXd> es(M, false);
     if (es.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
     return es.eigenvalues().real().maxCoeff();
 }
@@ -68,7 +69,7 @@ double abscissa(const MatrixXd& M) {
 bool is_psd(const MatrixXd& M) {
     const double nm = M.norm();
     if (nm == 0.0) return true;
-    const double lmin = Eigen::SelfAdjointEigenSolver<MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
+    const double lmin = dense::SelfAdjointEigenSolver<MatrixXd>(M, Eigen::EigenvaluesOnly).eigenvalues().minCoeff();
     return lmin >= -static_cast<double>(M.rows()) * kEps * nm;
 }
 
@@ -119,7 +120,7 @@ NewtonRun newton_line_search(const MatrixXd& A, const MatrixXd& G, const MatrixX
             comp(0, 2) = 2.0 * a / (4.0 * c);
             comp(1, 0) = 1.0;
             comp(2, 1) = 1.0;
-            Eigen::EigenSolver<Eigen::Matrix3d> es(comp, false);
+            dense::EigenSolver<Eigen::Matrix3d> es(comp, false);
             if (es.info() == Eigen::Success)
                 for (Index i = 0; i < 3; ++i) {
                     const cd z = es.eigenvalues()(i);
@@ -196,7 +197,7 @@ std::string u11_failure(const MatrixXd& A, const MatrixXd& G, double rcond, bool
     if (a_stable) {
         why = "A is stable, so (A, G) is stabilizable and (Q, A) detectable";
     } else {
-        Eigen::EigenSolver<MatrixXd> es(A, false);
+        dense::EigenSolver<MatrixXd> es(A, false);
         MatrixXcd M(n, 2 * n);
         MatrixXd AG(n, 2 * n);
         AG << A, G;
@@ -210,7 +211,7 @@ std::string u11_failure(const MatrixXd& A, const MatrixXd& G, double rcond, bool
             if (l.real() < -100.0 * std::sqrt(kEps) * (1.0 + std::abs(l))) continue;
             ++unstable;
             M << A.cast<cd>() - l * MatrixXcd::Identity(n, n), G.cast<cd>();
-            const double smin = Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(n - 1) / scale;
+            const double smin = dense::JacobiSVD<MatrixXcd>(M).singularValues()(n - 1) / scale;
             // 100√eps: a computed eigenvalue of a defective/ill-conditioned mode is off by up to
             // O(√eps) relative, which is what σ_min then shows for an exactly unreached mode.
             if (smin <= 100.0 * std::sqrt(kEps))
@@ -380,7 +381,7 @@ CareResult care_schur(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd
         // ill-conditioned). Powers of two keep the scaling exact; D ← E D is the new balancing.
         {
             const MatrixXcd U11 = s.U.topLeftCorner(n, n), U21 = s.U.bottomLeftCorner(n, n);
-            const MatrixXd X0 = U11.transpose().partialPivLu().solve(U21.transpose()).transpose().real();
+            const MatrixXd X0 = dense::PartialPivLU<MatrixXcd>(U11.transpose()).solve(U21.transpose()).transpose().real();
             const VectorXd D_before = D;
             bool changed = false;
             for (Index i = 0; i < n; ++i) {
@@ -439,7 +440,7 @@ CareResult care_schur(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd
         bool recovered = false;
         if (g.rcond_u11 > 0.0) {
             const MatrixXcd U11 = s.U.topLeftCorner(n, n), U21 = s.U.bottomLeftCorner(n, n);
-            MatrixXd X0 = U11.transpose().partialPivLu().solve(U21.transpose()).transpose().real();
+            MatrixXd X0 = dense::PartialPivLU<MatrixXcd>(U11.transpose()).solve(U21.transpose()).transpose().real();
             X0 = 0.5 * (X0 + X0.transpose()).eval();
             recovered = attempt(X0, "schur (ill-conditioned U11) + newton-kleinman");
         }
@@ -487,7 +488,7 @@ CareResult care_schur(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd
     res.rel_residual = r.rel;
 
     // --- closed-loop stability ------------------------------------------------------------
-    Eigen::EigenSolver<MatrixXd> es(Ab - Gb * Xb, false);  // similar to A − G X (by D)
+    dense::EigenSolver<MatrixXd> es(Ab - Gb * Xb, false);  // similar to A − G X (by D)
     if (es.info() != Eigen::Success) {
         res.failure = "eigenvalues of the closed loop A - G X did not converge";
         return res;
@@ -567,7 +568,7 @@ CareResult care(const MatrixXd& A_in, const MatrixXd& G_in, const MatrixXd& Q_in
     const MatrixXd Ab = Di.asDiagonal() * A_in * D.asDiagonal();
     const MatrixXd Gb = Di.asDiagonal() * G * Di.asDiagonal();
     const MatrixXd Qb = D.asDiagonal() * Q * D.asDiagonal();
-    Eigen::EigenSolver<MatrixXd> esA(Ab, false);
+    dense::EigenSolver<MatrixXd> esA(Ab, false);
     if (esA.info() != Eigen::Success) return res;
     if (!(esA.eigenvalues().real().maxCoeff() < 0.0)) {
         // A was found stable in the given coordinates (care_schur) but not after balancing: a

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "linalg/balance.hpp"
+#include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
 #include "linalg/schur.hpp"
 
@@ -55,7 +56,7 @@ Residual residual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const
     MatrixXd T = A.transpose() * XB;  // AᵀXB + S
     if (S.size() > 0) T += S;
     const MatrixXd W = R + B.transpose() * XB;
-    const Eigen::PartialPivLU<MatrixXd> lu(W);
+    const dense::PartialPivLU<MatrixXd> lu(W);
     r.K = lu.solve(T.transpose());
     const MatrixXd TK = T * r.K;
     r.R = AtXA - X - TK + Q;
@@ -69,7 +70,7 @@ Residual residual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const
 
 double spectral_radius(const MatrixXd& M) {
     if (M.rows() == 0) return 0.0;
-    Eigen::EigenSolver<MatrixXd> es(M, false);
+    dense::EigenSolver<MatrixXd> es(M, false);
     if (es.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
     return es.eigenvalues().cwiseAbs().maxCoeff();
 }
@@ -98,8 +99,8 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
     DareResult res;
     // R⁻¹ M: Cholesky for R > 0; for an indefinite R (opts.indefinite_r) the symmetric
     // eigendecomposition R = V Λ Vᵀ, which also gives rcond_r = min|λ| / max|λ|.
-    Eigen::LLT<MatrixXd> Rl;
-    Eigen::SelfAdjointEigenSolver<MatrixXd> Re;
+    dense::LLT<MatrixXd> Rl;
+    dense::SelfAdjointEigenSolver<MatrixXd> Re;
     if (!opts.indefinite_r) {
         Rl.compute(R);
         if (m > 0 && Rl.info() != Eigen::Success) throw InvalidArgument("dare: R must be symmetric positive definite");
@@ -171,14 +172,14 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
     // θ = 0 first (real arithmetic). The solve with 𝓛 + 𝓜 loses log10(1/rcond) digits; below
     // 1e-8 more than half of them are gone, so the rotated transform θ = π/2 (whose singular
     // point λ = −j is a different eigenvalue) is tried and the better conditioned one is kept.
-    const Eigen::PartialPivLU<MatrixXd> lu0(L + M);
+    const dense::PartialPivLU<MatrixXd> lu0(L + M);
     double rcond = lu0.rcond();
     MatrixXcd Hc;
     bool real_path = true;
     if (!(rcond > 1e-8)) {
         const cd c(0.0, 1.0);
         const MatrixXcd Lc = L.cast<cd>(), Mc = M.cast<cd>();
-        const Eigen::PartialPivLU<MatrixXcd> lu1(Lc + c * Mc);
+        const dense::PartialPivLU<MatrixXcd> lu1(Lc + c * Mc);
         if (lu1.rcond() > rcond) {
             rcond = lu1.rcond();
             Hc = lu1.solve(Lc - c * Mc);
@@ -245,7 +246,7 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
         // eigenvalues can violate it, so the test is run on them alone.
         char rc[32];
         std::snprintf(rc, sizeof rc, "%.3g", res.rcond_u11);
-        Eigen::EigenSolver<MatrixXd> es(At, false);
+        dense::EigenSolver<MatrixXd> es(At, false);
         MatrixXcd P(n, 2 * n);
         MatrixXd AG(n, 2 * n);
         AG << At, G;
@@ -260,7 +261,7 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
             if (std::abs(l) < 1.0 - 100.0 * std::sqrt(kEps)) continue;
             ++outside;
             P << At.cast<cd>() - l * MatrixXcd::Identity(n, n), G.cast<cd>();
-            const double smin = Eigen::JacobiSVD<MatrixXcd>(P).singularValues()(n - 1) / scale;
+            const double smin = dense::JacobiSVD<MatrixXcd>(P).singularValues()(n - 1) / scale;
             // 100√eps: what σ_min shows for an exactly unreached mode whose computed
             // eigenvalue is off by O(√eps) (as care()).
             if (smin <= 100.0 * std::sqrt(kEps)) {

@@ -1,5 +1,7 @@
 #include "linalg/schur.hpp"
 
+#include "linalg/dense.hpp"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -123,14 +125,14 @@ GraphSubspace graph_subspace(const MatrixXcd& U, Index n) {
     GraphSubspace g;
     const MatrixXcd U11 = U.topLeftCorner(n, n);
     const MatrixXcd U21 = U.bottomLeftCorner(n, n);
-    const Eigen::PartialPivLU<MatrixXcd> lu(U11);
+    const dense::PartialPivLU<MatrixXcd> lu(U11);
     g.rcond_u11 = lu.rcond();
     if (!(g.rcond_u11 > 16.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon())) return g;
     const MatrixXcd W = U11.adjoint() * U21;
     const double wn = W.norm();
     g.symmetry_error = wn > 0.0 ? (W - W.adjoint()).norm() / wn : 0.0;
     // X U11 = U21  <=>  U11ᵀ Xᵀ = U21ᵀ
-    const MatrixXcd Xt = lu.transpose().solve(U21.transpose());
+    const MatrixXcd Xt = lu.solve_transposed(U21.transpose());
     g.X = Xt.transpose().real();
     g.ok = true;
     return g;
