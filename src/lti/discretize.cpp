@@ -7,6 +7,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "linalg/balance.hpp"
+#include "linalg/dense.hpp"
 #include "linalg/schur.hpp"
 #include "lti/interconnect.hpp"
 
@@ -28,8 +29,7 @@ MatrixXd real_basis(const MatrixXcd& U, Index k) {
     const Index n = U.rows();
     MatrixXd W(n, 2 * U.cols());
     W << U.real(), U.imag();
-    Eigen::ColPivHouseholderQR<MatrixXd> qr(W);
-    const MatrixXd Q = qr.householderQ() * MatrixXd::Identity(n, k);
+    const MatrixXd Q = dense::colpiv_qr_q_leading(W, k);
     return Q;
 }
 
@@ -67,7 +67,7 @@ StateSpace c2d_tustin(const StateSpace& G, double Ts, double prewarp_rad_s) {
     const MatrixXd Bb = d.cwiseInverse().asDiagonal() * G.B;
     const MatrixXd Cb = G.C * d.asDiagonal();
     const MatrixXd I = MatrixXd::Identity(n, n);
-    const Eigen::PartialPivLU<MatrixXd> lu(I - alpha * Ab);
+    const dense::PartialPivLU<MatrixXd> lu(I - alpha * Ab);
     // rcond estimate of I − αA: a pole at s = c makes it singular.
     const double rc = lu.rcond();
     if (!(rc > 1e3 * std::numeric_limits<double>::epsilon()))
@@ -107,7 +107,7 @@ ResidualizationResult residualize_fast_modes(const StateSpace& G0, double w_cut)
     }
     if (k == 0) {
         // everything is fast: the model becomes its DC gain
-        const MatrixXd Dr = G.D - G.C * G.A.fullPivLu().solve(G.B);
+        const MatrixXd Dr = G.D - G.C * dense::FullPivLU<MatrixXd>(G.A).solve(G.B);
         res.sys = StateSpace(MatrixXd::Zero(0, 0), MatrixXd::Zero(0, G.nu()), MatrixXd::Zero(G.ny(), 0), Dr);
         return res;
     }
@@ -116,18 +116,18 @@ ResidualizationResult residualize_fast_modes(const StateSpace& G0, double w_cut)
         throw NumericalFailure("residualize_fast_modes: the two Schur forms disagree on the number of fast modes");
     MatrixXd T(n, n);
     T << real_basis(slow.U.leftCols(k), k), real_basis(fast.U.leftCols(n - k), n - k);
-    const Eigen::JacobiSVD<MatrixXd> svd(T);
+    const dense::JacobiSVD<MatrixXd> svd(T);
     res.basis_condition = svd.singularValues()(0) / svd.singularValues()(n - 1);
     if (!(res.basis_condition < 1e10))
         throw NumericalFailure("residualize_fast_modes: slow and fast invariant subspaces are nearly parallel (condition " +
                                std::to_string(res.basis_condition) + ")");
-    const Eigen::PartialPivLU<MatrixXd> lu(T);
+    const dense::PartialPivLU<MatrixXd> lu(T);
     const MatrixXd At = lu.solve(G.A * T);
     const MatrixXd Bt = lu.solve(G.B);
     const MatrixXd Ct = G.C * T;
     const Index f = n - k;
     const MatrixXd Af = At.bottomRightCorner(f, f);
-    const Eigen::PartialPivLU<MatrixXd> luf(Af);
+    const dense::PartialPivLU<MatrixXd> luf(Af);
     const MatrixXd Dr = G.D - Ct.rightCols(f) * luf.solve(Bt.bottomRows(f));
     res.sys = StateSpace(At.topLeftCorner(k, k), Bt.topRows(k), Ct.leftCols(k), Dr);
     return res;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/error.hpp"
+#include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
 
 namespace dobshape {
@@ -23,7 +24,7 @@ Gramians gramians(const StateSpace& sys) {
 namespace {
 /// L with L Lᵀ = S for symmetric S ≥ 0 (up to rounding): L = V sqrt(max(Λ, 0)).
 MatrixXd psd_factor(const MatrixXd& S) {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(S);
+    dense::SelfAdjointEigenSolver<MatrixXd> es(S);
     if (es.info() != Eigen::Success)
         throw NumericalFailure("hankel_singular_values: symmetric eigen-decomposition failed");
     const VectorXd lam = es.eigenvalues().cwiseMax(0.0).cwiseSqrt();
@@ -36,7 +37,7 @@ VectorXd hankel_singular_values(const StateSpace& sys) {
     if (sys.nx() == 0) return VectorXd(0);
     const MatrixXd Lp = psd_factor(g.P);
     const MatrixXd Lq = psd_factor(g.Q);
-    Eigen::JacobiSVD<MatrixXd> svd(Lq.transpose() * Lp);
+    dense::JacobiSVD<MatrixXd> svd(Lq.transpose() * Lp);
     VectorXd s = svd.singularValues();  // already descending
     std::sort(s.data(), s.data() + s.size(), [](double a, double b) { return a > b; });
     return s;

@@ -1,5 +1,7 @@
 #include "lti/interconnect.hpp"
 
+#include "linalg/dense.hpp"
+
 #include <cmath>
 #include <limits>
 #include <string>
@@ -95,7 +97,7 @@ StateSpace feedback(const StateSpace& G1, const StateSpace& G2, FeedbackSign sig
     // y = C1 x1 + D1 e, e = r + s (C2 x2 + D2 y)  =>  (I - s D1 D2) y = C1 x1 + D1 r + s D1 C2 x2
     const Index ny = G1.ny();
     const MatrixXd E = MatrixXd::Identity(ny, ny) - s * G1.D * G2.D;
-    Eigen::FullPivLU<MatrixXd> lu(E);
+    dense::FullPivLU<MatrixXd> lu(E);
     if (!lu.isInvertible() || lu.rcond() < 1e3 * std::numeric_limits<double>::epsilon())
         throw NumericalFailure("feedback: I - sign*D1*D2 is singular (algebraic loop is ill-posed)");
     const MatrixXd Ei = lu.inverse();
@@ -120,7 +122,7 @@ StateSpace feedback(const StateSpace& G1, const StateSpace& G2, FeedbackSign sig
 
 StateSpace inverse(const StateSpace& G) {
     if (G.nu() != G.ny()) throw InvalidArgument("inverse: system must be square, is " + dims(G));
-    Eigen::FullPivLU<MatrixXd> lu(G.D);
+    dense::FullPivLU<MatrixXd> lu(G.D);
     if (G.D.size() == 0 || !lu.isInvertible() || lu.rcond() < 1e3 * std::numeric_limits<double>::epsilon())
         throw NumericalFailure("inverse: D is singular, the system is not biproper and has no proper inverse");
     const MatrixXd Di = lu.inverse();
@@ -130,7 +132,7 @@ StateSpace inverse(const StateSpace& G) {
 StateSpace similarity(const StateSpace& G, const MatrixXd& T) {
     if (T.rows() != G.nx() || T.cols() != G.nx())
         throw InvalidArgument("similarity: T must be " + std::to_string(G.nx()) + "x" + std::to_string(G.nx()));
-    Eigen::PartialPivLU<MatrixXd> lu(T);
+    dense::PartialPivLU<MatrixXd> lu(T);
     return StateSpace(lu.solve(G.A * T), lu.solve(G.B), G.C * T, G.D, G.Ts);
 }
 
@@ -192,7 +194,7 @@ std::pair<MatrixXd, Index> controllable_part(const MatrixXd& A, const MatrixXd& 
         const Index rem = n - nc;
         MatrixXd blk = (nc == 0) ? MatrixXd(Bt.bottomRows(rem)) : MatrixXd(Bk);
         if (blk.cols() == 0) break;
-        Eigen::JacobiSVD<MatrixXd> svd(blk, Eigen::ComputeFullU);
+        dense::JacobiSVD<MatrixXd> svd(blk, Eigen::ComputeFullU);
         Index r = 0;
         for (Index i = 0; i < svd.singularValues().size(); ++i)
             if (svd.singularValues()(i) > tol) ++r;
@@ -279,7 +281,7 @@ VectorXcd unreached_modes(const MatrixXd& A, const MatrixXd& B, double rel_tol) 
     const auto [Q, nc] = controllable_part(A, B, rt * std::max(AB.norm(), 1e-300));
     if (nc == n) return VectorXcd(0);
     const MatrixXd Au = (Q.transpose() * A * Q).bottomRightCorner(n - nc, n - nc);
-    return Eigen::EigenSolver<MatrixXd>(Au, false).eigenvalues();
+    return dense::EigenSolver<MatrixXd>(Au, false).eigenvalues();
 }
 
 }  // namespace
@@ -308,7 +310,7 @@ StateSpace lft(const StateSpace& P, const StateSpace& K) {
     const MatrixXd C1 = P.C.topRows(nz), C2 = P.C.bottomRows(ny);
     const MatrixXd D11 = P.D.topLeftCorner(nz, nw), D12 = P.D.topRightCorner(nz, nu);
     const MatrixXd D21 = P.D.bottomLeftCorner(ny, nw), D22 = P.D.bottomRightCorner(ny, nu);
-    Eigen::FullPivLU<MatrixXd> lu(MatrixXd::Identity(ny, ny) - D22 * K.D);
+    dense::FullPivLU<MatrixXd> lu(MatrixXd::Identity(ny, ny) - D22 * K.D);
     if (!lu.isInvertible() || lu.rcond() < 1e3 * std::numeric_limits<double>::epsilon())
         throw NumericalFailure("lft: I - D22*Dk is singular (the interconnection is ill-posed)");
     const MatrixXd E = lu.inverse();
@@ -343,16 +345,16 @@ VectorXcd transmission_zeros(const StateSpace& G) {
     const Index n = G.nx(), m = G.nu();
     if (n == 0) return VectorXcd(0);
     const double eps = std::numeric_limits<double>::epsilon();
-    Eigen::FullPivLU<MatrixXd> lu(G.D);
+    dense::FullPivLU<MatrixXd> lu(G.D);
     if (m > 0 && lu.isInvertible() && lu.rcond() > 1e3 * eps) {
-        Eigen::EigenSolver<MatrixXd> es(G.A - G.B * lu.solve(G.C), false);
+        dense::EigenSolver<MatrixXd> es(G.A - G.B * lu.solve(G.C), false);
         return es.eigenvalues();
     }
     MatrixXd P(n + m, n + m), E = MatrixXd::Zero(n + m, n + m);
     P << G.A, G.B, G.C, G.D;
     E.topLeftCorner(n, n).setIdentity();
     // balance the pencil's state part with the system's own power-of-two scaling
-    Eigen::GeneralizedEigenSolver<MatrixXd> ges(P, E, false);
+    dense::GeneralizedEigenSolver<MatrixXd> ges(P, E, false);
     std::vector<std::complex<double>> z;
     for (Index i = 0; i < n + m; ++i) {
         const std::complex<double> a = ges.alphas()[i];

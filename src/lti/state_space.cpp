@@ -1,5 +1,7 @@
 #include "lti/state_space.hpp"
 
+#include "linalg/dense.hpp"
+
 #include <cmath>
 #include <string>
 
@@ -32,7 +34,7 @@ StateSpace StateSpace::gain(const MatrixXd& D, double Ts) {
 
 VectorXcd StateSpace::poles() const {
     if (nx() == 0) return VectorXcd(0);
-    Eigen::EigenSolver<MatrixXd> es(A, false);
+    dense::EigenSolver<MatrixXd> es(A, false);
     return es.eigenvalues();
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape {
@@ -174,10 +175,10 @@ cl horner_ld(const std::vector<ld>& c, cl s) {
     return v;
 }
 
-/// Clustered roots (issue 12). An m-fold root r of a polynomial whose coefficients carry a
-/// relative error eta (the rounding of decimal input such as 1.0025, or of a product of
-/// factors computed in floating point, plus the backward error of the eigenvalue solver) is
-/// found as m roots on a circle of radius about
+/// Clustered roots (the repeated poles of integral-action weights and double integrators).
+/// An m-fold root r of a polynomial whose coefficients carry a relative error eta (the
+/// rounding of decimal input such as 1.0025, or of a product of factors computed in floating
+/// point, plus the backward error of the eigenvalue solver) is found as m roots on a circle of radius about
 ///     delta_m = (eta * sum_i |c_i| |r|^(n-i) / |p^(m)(r) / m!|)^(1/m)
 /// around r: sqrt(eps) relative for a double root (4e-9 on 200/((10s + 1)(0.05s + 1)^2),
 /// enough to move gamma_min by 9e-10), whatever the polishing: Newton on p converges only
@@ -445,7 +446,7 @@ std::vector<std::complex<double>> roots(const Poly& c_in) {
         for (Index i = 1; i < n; ++i) comp(i, i - 1) = 1.0;
         // Companion matrices of stiff polynomials are badly scaled; balance before eigen-work.
         const MatrixXd bal = balance(StateSpace(comp, MatrixXd(n, 0), MatrixXd(0, n), MatrixXd(0, 0))).A;
-        Eigen::EigenSolver<MatrixXd> es(bal, false);
+        dense::EigenSolver<MatrixXd> es(bal, false);
         if (es.info() != Eigen::Success) throw NumericalFailure("roots: eigenvalue iteration did not converge");
         for (Index i = 0; i < n; ++i) {
             cd x = es.eigenvalues()[i];
