@@ -6,6 +6,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/dob.hpp"
 #include "synthesis/loop_shaping.hpp"
@@ -59,7 +60,7 @@ void tf_coefficients(const StateSpace& s, Poly& num, Poly& den) {
     std::vector<cd> pa, pz;
     const VectorXcd ea = s.poles();
     for (Index i = 0; i < ea.size(); ++i) pa.push_back(ea(i));
-    Eigen::EigenSolver<MatrixXd> es(s.A - s.B * s.C, false);
+    dense::EigenSolver<MatrixXd> es(s.A - s.B * s.C, false);
     for (Index i = 0; i < es.eigenvalues().size(); ++i) pz.push_back(es.eigenvalues()(i));
     den = poly(pa);
     const Poly p2 = poly(pz);
@@ -67,7 +68,7 @@ void tf_coefficients(const StateSpace& s, Poly& num, Poly& den) {
     for (std::size_t i = 0; i < den.size(); ++i) num[i] = p2[i] - den[i] + s.D(0, 0) * den[i];
 }
 
-double sigma_max_2x2(const Eigen::Matrix2cd& M) { return Eigen::JacobiSVD<Eigen::Matrix2cd>(M).singularValues()(0); }
+double sigma_max_2x2(const Eigen::Matrix2cd& M) { return dense::JacobiSVD<Eigen::Matrix2cd>(M).singularValues()(0); }
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "linalg/balance.hpp"
+#include "linalg/dense.hpp"
 
 namespace dobshape {
 
@@ -38,7 +39,7 @@ VectorXd singular_values_of(const MatrixXcd& G) {
     if (!G.allFinite()) return VectorXd::Constant(k, std::numeric_limits<double>::infinity());
     if (k == 0) return VectorXd(0);
     if (k == 1) return VectorXd::Constant(1, G.norm());
-    Eigen::JacobiSVD<MatrixXcd> svd(G);
+    dense::JacobiSVD<MatrixXcd> svd(G);
     return svd.singularValues();
 }
 

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "analysis/freqresp.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape {
@@ -78,7 +79,7 @@ std::vector<LightlyDampedRoot> lightly_damped_roots(const StateSpace& sys, doubl
         MatrixXd P(n + m, n + m), E = MatrixXd::Zero(n + m, n + m);
         P << b.A, b.B, b.C, b.D;
         E.topLeftCorner(n, n).setIdentity();
-        Eigen::GeneralizedEigenSolver<MatrixXd> ges(P, E, false);
+        dense::GeneralizedEigenSolver<MatrixXd> ges(P, E, false);
         if (ges.info() == Eigen::Success) {
             const auto& al = ges.alphas();
             const auto& be = ges.betas();

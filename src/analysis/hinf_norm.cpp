@@ -7,6 +7,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "linalg/balance.hpp"
+#include "linalg/dense.hpp"
 
 namespace dobshape {
 
@@ -74,12 +75,12 @@ HamiltonianSpectrum hamiltonian_spectrum(const MatrixXd& A, const MatrixXd& B, c
     } else {
         const MatrixXd Dn = D / gamma;
         const MatrixXd R = MatrixXd::Identity(D.cols(), D.cols()) - Dn.transpose() * Dn;
-        const Eigen::SelfAdjointEigenSolver<MatrixXd> rs(R, Eigen::EigenvaluesOnly);
+        const dense::SelfAdjointEigenSolver<MatrixXd> rs(R, Eigen::EigenvaluesOnly);
         const double rmin = rs.eigenvalues().minCoeff(), rmax = rs.eigenvalues().maxCoeff();
         // R must be positive definite by more than its own rounding (~ eps ||R||).
         if (!(rmin > 4.0 * kEps * rmax)) return hs;
         cond_r = rmax / rmin;
-        const Eigen::LLT<MatrixXd> llt(R);
+        const dense::LLT<MatrixXd> llt(R);
         const MatrixXd DtC = Dn.transpose() * Cn;
         const MatrixXd RiDtC = llt.solve(DtC);            // R^{-1} Dn^T Cn
         Ah = A + Bn * RiDtC;
@@ -95,11 +96,11 @@ HamiltonianSpectrum hamiltonian_spectrum(const MatrixXd& A, const MatrixXd& B, c
     balance_in_place(M);
     const double mnorm1 = M.cwiseAbs().colwise().sum().maxCoeff();
     const double mnormf = M.norm();
-    const Eigen::EigenSolver<MatrixXd> es(M, true);
+    const dense::EigenSolver<MatrixXd> es(M, true);
     if (es.info() != Eigen::Success) return hs;
     const VectorXcd lam = es.eigenvalues();
     const MatrixXcd V = es.eigenvectors();  // columns normalized to unit 2-norm
-    const Eigen::FullPivLU<MatrixXcd> vlu(V);
+    const dense::FullPivLU<MatrixXcd> vlu(V);
     MatrixXcd Vinv;
     const bool v_invertible = vlu.isInvertible();
     if (v_invertible) Vinv = vlu.inverse();
@@ -159,7 +160,7 @@ HinfNormResult hinf_continuous(const StateSpace& sys, const HinfNormOptions& opt
     HinfNormResult res;
     const FrequencyResponse fr(sys);
     const MatrixXd& D = fr.feedthrough();
-    const double sigma_d = D.size() ? Eigen::JacobiSVD<MatrixXd>(D).singularValues()(0) : 0.0;
+    const double sigma_d = D.size() ? dense::JacobiSVD<MatrixXd>(D).singularValues()(0) : 0.0;
     if (sys.nx() == 0) {
         res.ok = true;
         res.norm = res.lower = res.upper = sigma_d;
@@ -170,7 +171,7 @@ HinfNormResult hinf_continuous(const StateSpace& sys, const HinfNormOptions& opt
     const MatrixXd& B = fr.input_matrix();
     const MatrixXd& C = fr.output_matrix();
 
-    const VectorXcd poles = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
+    const VectorXcd poles = dense::EigenSolver<MatrixXd>(A, false).eigenvalues();
     for (Index i = 0; i < poles.size(); ++i) {
         if (!(poles(i).real() < 0.0)) {
             res.failure = "system is not stable (H∞ norm is infinite)";
@@ -358,7 +359,7 @@ HinfNormResult hinf_norm(const StateSpace& sys, const HinfNormOptions& opts) {
         sc = StateSpace::gain(sys.D);
     } else {
         const MatrixXd I = MatrixXd::Identity(n, n);
-        const Eigen::PartialPivLU<MatrixXd> lu(sys.A + I);
+        const dense::PartialPivLU<MatrixXd> lu(sys.A + I);
         const MatrixXd Fi = lu.inverse();
         const double r2 = std::sqrt(2.0);
         sc = StateSpace(lu.solve(sys.A - I), r2 * lu.solve(sys.B), r2 * sys.C * Fi, sys.D - sys.C * lu.solve(sys.B));

@@ -4,6 +4,7 @@
 #include <limits>
 #include <string>
 
+#include "linalg/dense.hpp"
 #include "lti/gramians.hpp"
 #include "lti/interconnect.hpp"
 
@@ -14,7 +15,7 @@ namespace {
 /// L with L Lᵀ = X for a symmetric positive semidefinite X (negative rounding-level
 /// eigenvalues clipped to zero, as in hankel_singular_values()).
 MatrixXd psd_factor(const MatrixXd& X) {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (X + X.transpose()));
+    dense::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (X + X.transpose()));
     if (es.info() != Eigen::Success) throw NumericalFailure("balanced_reduction: symmetric eigen-decomposition failed");
     return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
 }
@@ -36,7 +37,7 @@ Balanced balanced_realization(const StateSpace& in) {
     if (!sys.is_stable()) throw NumericalFailure("balanced_reduction: the model is not stable (Gramians do not exist)");
     const Gramians g = gramians(sys);
     const MatrixXd Lc = psd_factor(g.P), Lo = psd_factor(g.Q);
-    Eigen::JacobiSVD<MatrixXd> svd(Lo.transpose() * Lc, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    dense::JacobiSVD<MatrixXd> svd(Lo.transpose() * Lc, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const VectorXd s = svd.singularValues();
     out.hsv = s;
     // States with σ_i below n·eps·σ_1 are at rounding level of the square-root product and
@@ -59,7 +60,7 @@ StateSpace reduce_balanced(const StateSpace& b, Index r, ReductionMethod method)
     const Index m = k - r;
     const MatrixXd A11 = b.A.topLeftCorner(r, r), A12 = b.A.topRightCorner(r, m), A21 = b.A.bottomLeftCorner(m, r),
                    A22 = b.A.bottomRightCorner(m, m);
-    const Eigen::PartialPivLU<MatrixXd> lu(A22);
+    const dense::PartialPivLU<MatrixXd> lu(A22);
     // A22 of a balanced stable model is itself stable (Liu–Anderson), hence nonsingular; a
     // reciprocal condition at rounding level means it is not, to working precision.
     const double rc = 1.0 / (A22.norm() * lu.inverse().norm());

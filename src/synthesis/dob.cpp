@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape {
@@ -27,7 +28,7 @@ MatrixXcd k_dob_from_q(const MatrixXcd& Q, const MatrixXcd& G) {
     if (Q.cols() != m || G.rows() != m || G.cols() != m)
         throw InvalidArgument("k_dob_from_q: Q and G must be square and of equal size");
     const MatrixXcd I = MatrixXcd::Identity(m, m);
-    return -(I - Q).fullPivLu().solve(Q * G.fullPivLu().inverse());
+    return -dense::FullPivLU<MatrixXcd>(I - Q).solve(Q * dense::FullPivLU<MatrixXcd>(G).inverse());
 }
 
 //! [dob_controller]

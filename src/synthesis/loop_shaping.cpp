@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/hinf_norm.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape {
@@ -83,7 +84,7 @@ std::optional<StateSpace> descriptor_controller(const MatrixXd& E, const MatrixX
     // A₂₂ (and A_f) singular to √eps relative to ‖A_cp‖ (SLICOT SB10JD's tolerance): an
     // infinite eigenvalue of index > 1, the controller would be improper.
     const double tau_imp = std::sqrt(eps);
-    const Eigen::JacobiSVD<MatrixXd> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    const dense::JacobiSVD<MatrixXd> svd(E, Eigen::ComputeFullU | Eigen::ComputeFullV);
     const VectorXd sv = svd.singularValues();
     // The split must be a clear one: the slow σ at least 1e3 above the fast ones (else the
     // fixed-point iterations below cannot contract).
@@ -102,11 +103,11 @@ std::optional<StateSpace> descriptor_controller(const MatrixXd& E, const MatrixX
     const MatrixXd B1 = Bt.topRows(r), B2 = Bt.bottomRows(k), C1 = Ct.leftCols(r), C2 = Ct.rightCols(k);
     const VectorXd S1 = sv.head(r), S2 = sv.tail(k);
     const VectorXd S1i = S1.cwiseInverse();
-    const Eigen::FullPivLU<MatrixXd> lu22(A22);
+    const dense::FullPivLU<MatrixXd> lu22(A22);
     // A₂₂ singular to √eps relative to ‖A_cp‖: an impulsive part (or a small-σ direction that
     // is not a fast mode); no split, the caller falls back or refuses. Whether the split is a
     // separation of time scales shows in the iterations below, which must contract.
-    if (!(Eigen::JacobiSVD<MatrixXd>(A22).singularValues()(k - 1) > tau_imp * acp_norm)) return std::nullopt;
+    if (!(dense::JacobiSVD<MatrixXd>(A22).singularValues()(k - 1) > tau_imp * acp_norm)) return std::nullopt;
     // Fixed-point iterations; converged when the update is at rounding level (8 eps), 60 steps
     // at most (a contraction of 0.5 gets there in ~55). No convergence: the gap is too small
     // for the decoupling, report it.
@@ -133,8 +134,8 @@ std::optional<StateSpace> descriptor_controller(const MatrixXd& E, const MatrixX
     const MatrixXd As = A11 - A12 * L;
     const MatrixXd Af = A22 + S2.asDiagonal() * L * S1i.asDiagonal() * A12;
     const MatrixXd Bf = B2 + S2.asDiagonal() * L * S1i.asDiagonal() * B1;
-    const Eigen::FullPivLU<MatrixXd> luft(Af.transpose());  // N A_f = R  ⇔  A_fᵀ Nᵀ = Rᵀ
-    if (!(Eigen::JacobiSVD<MatrixXd>(Af).singularValues()(k - 1) > tau_imp * acp_norm)) return std::nullopt;
+    const dense::FullPivLU<MatrixXd> luft(Af.transpose());  // N A_f = R  ⇔  A_fᵀ Nᵀ = Rᵀ
+    if (!(dense::JacobiSVD<MatrixXd>(Af).singularValues()(k - 1) > tau_imp * acp_norm)) return std::nullopt;
     const std::optional<MatrixXd> No = iterate(
         [&](const MatrixXd& Nj) {
             const MatrixXd rhs = S1i.asDiagonal() * (A12 + As * Nj * S2.asDiagonal());  // N A_f = rhs
@@ -152,8 +153,8 @@ std::optional<StateSpace> descriptor_controller(const MatrixXd& E, const MatrixX
     MatrixXd Afk = Af.topLeftCorner(q, q), Bfk = Bf.topRows(q), Cfk = Cf.leftCols(q);
     if (k_drop > 0) {
         const MatrixXd Att = Af.bottomRightCorner(k_drop, k_drop);
-        const Eigen::FullPivLU<MatrixXd> lut(Att);
-        if (!(Eigen::JacobiSVD<MatrixXd>(Att).singularValues()(k_drop - 1) > tau_imp * acp_norm)) return std::nullopt;
+        const dense::FullPivLU<MatrixXd> lut(Att);
+        if (!(dense::JacobiSVD<MatrixXd>(Att).singularValues()(k_drop - 1) > tau_imp * acp_norm)) return std::nullopt;
         const MatrixXd Atm = Af.bottomLeftCorner(k_drop, q), Amt = Af.topRightCorner(q, k_drop);
         const MatrixXd Bt2 = Bf.bottomRows(k_drop), Ct2 = Cf.rightCols(k_drop);
         const MatrixXd Xa = lut.solve(Atm), Xb = lut.solve(Bt2);  // η_t = −A_tt⁻¹(A_tm η_m + B_t y)
@@ -161,7 +162,7 @@ std::optional<StateSpace> descriptor_controller(const MatrixXd& E, const MatrixX
         // |s| ≥ σ_min(A_tt)/σ_max(Σ_t)).
         if (info) {
             const double st = S2(q);
-            info->dropped_pole_bound = st > 0.0 ? Eigen::JacobiSVD<MatrixXd>(Att).singularValues()(k_drop - 1) / st
+            info->dropped_pole_bound = st > 0.0 ? dense::JacobiSVD<MatrixXd>(Att).singularValues()(k_drop - 1) / st
                                                 : std::numeric_limits<double>::infinity();
         }
         Afk -= Amt * Xa;
@@ -189,8 +190,8 @@ std::optional<StateSpace> descriptor_controller(const MatrixXd& E, const MatrixX
         const double pole_bound = info ? info->dropped_pole_bound : std::numeric_limits<double>::infinity();
         for (double f : {0.1, 1.0, 10.0}) {
             const cd sj(0.0, f * w0);
-            const MatrixXcd Kd = Dcp.cast<cd>() + Ccp.cast<cd>() * (sj * E.cast<cd>() - Acp.cast<cd>()).partialPivLu().solve(Bcp.cast<cd>());
-            const MatrixXcd Kr = Dh.cast<cd>() + Ck.cast<cd>() * (sj * MatrixXcd::Identity(nk, nk) - Ak.cast<cd>()).partialPivLu().solve(Bk.cast<cd>());
+            const MatrixXcd Kd = Dcp.cast<cd>() + Ccp.cast<cd>() * dense::PartialPivLU<MatrixXcd>(sj * E.cast<cd>() - Acp.cast<cd>()).solve(Bcp.cast<cd>());
+            const MatrixXcd Kr = Dh.cast<cd>() + Ck.cast<cd>() * dense::PartialPivLU<MatrixXcd>(sj * MatrixXcd::Identity(nk, nk) - Ak.cast<cd>()).solve(Bk.cast<cd>());
             const double allow = 1e-6 + (k_drop > 0 ? f * w0 / pole_bound : 0.0);
             if (!Kd.allFinite() || !Kr.allFinite() || !((Kr - Kd).norm() <= allow * Kd.norm())) return std::nullopt;
         }
@@ -231,7 +232,7 @@ double pbh(const StateSpace& G, cd l, bool obs) {
     if (obs) M << Al, b.C.cast<cd>();
     else M << Al, b.B.cast<cd>();
     const double scale = obs ? std::sqrt(b.A.squaredNorm() + b.C.squaredNorm()) : std::sqrt(b.A.squaredNorm() + b.B.squaredNorm());
-    const VectorXd sv = Eigen::JacobiSVD<MatrixXcd>(M).singularValues();
+    const VectorXd sv = dense::JacobiSVD<MatrixXcd>(M).singularValues();
     return sv(sv.size() - 1) / std::max(scale, 1e-300);
 }
 
@@ -337,7 +338,7 @@ StateSpace mcfarlane_glover(const StateSpace& Gs, const NcfMargin& m, double gam
     const MatrixXd& D = Gs.D;
     const Index n = Gs.nx();
     const double g2 = gamma * gamma;
-    const Eigen::LLT<MatrixXd> Sl(m.S);
+    const dense::LLT<MatrixXd> Sl(m.S);
     const MatrixXd F = -Sl.solve(D.transpose() * C + B.transpose() * m.X);  // F = −S⁻¹(DᵀC + BᵀX)
     // Descriptor form of Eq. (14) (McFarlane & Glover 1992; the form SLICOT SB10ID uses): with
     // E = Lᵀ = (1 − γ²)I + ZX,
@@ -354,7 +355,7 @@ StateSpace mcfarlane_glover(const StateSpace& Gs, const NcfMargin& m, double gam
     // [1 − γ², γ_min² − γ²]; the largest tends to 0 as γ → γ_min, ≈ −2(f − 1)γ² at factor f).
     // Not its singular values: on stiff plants E is far from normal (the paper's x-axis G_s:
     // σ from 4.8e3 down to 2.6e-4 at factor 1.1, eigenvalues all in [−2.3, −0.57]).
-    const Eigen::EigenSolver<MatrixXd> es(E, false);
+    const dense::EigenSolver<MatrixXd> es(E, false);
     VectorXd e_rel = es.eigenvalues().cwiseAbs() / g2;
     std::sort(e_rel.data(), e_rel.data() + e_rel.size());
     // tau_near: below it Eq. (14)'s E⁻¹ costs more than ~eps·1e4 of the slow dynamics' accuracy
@@ -381,7 +382,7 @@ StateSpace mcfarlane_glover(const StateSpace& Gs, const NcfMargin& m, double gam
     }
     auto regular = [&]() {
         // Eq. (14) as printed, H = γ²(Lᵀ)⁻¹ZCᵀ; positive feedback u = K∞ y.
-        const Eigen::FullPivLU<MatrixXd> lu(E);
+        const dense::FullPivLU<MatrixXd> lu(E);
         const MatrixXd H = g2 * lu.solve(m.Z * C.transpose());
         return StateSpace(A + B * F + H * (C + D * F), H, Ccp, Dcp);
     };

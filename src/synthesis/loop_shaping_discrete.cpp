@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/loop_shaping.hpp"
 
@@ -30,7 +31,7 @@ double norm1(const MatrixXd& M) { return M.rows() == 0 ? 0.0 : M.cwiseAbs().colw
 /// by more than the estimator's slack), formed exactly here because the matrices are small.
 double rcond1(const MatrixXd& M, MatrixXd* inverse = nullptr) {
     if (M.rows() == 0) return 1.0;
-    const Eigen::FullPivLU<MatrixXd> lu(M);
+    const dense::FullPivLU<MatrixXd> lu(M);
     if (!lu.isInvertible()) return 0.0;
     const MatrixXd Mi = lu.inverse();
     if (inverse) *inverse = Mi;
@@ -40,13 +41,13 @@ double rcond1(const MatrixXd& M, MatrixXd* inverse = nullptr) {
 
 /// V f(Λ) Vᵀ of a symmetric positive definite matrix.
 MatrixXd spd_function(const MatrixXd& M, double power) {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (M + M.transpose()));
+    dense::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (M + M.transpose()));
     return es.eigenvectors() * es.eigenvalues().array().pow(power).matrix().asDiagonal() * es.eigenvectors().transpose();
 }
 
 double spectral_radius(const MatrixXd& M) {
     if (M.rows() == 0) return 0.0;
-    Eigen::EigenSolver<MatrixXd> es(M, false);
+    dense::EigenSolver<MatrixXd> es(M, false);
     if (es.info() != Eigen::Success) return std::numeric_limits<double>::quiet_NaN();
     return es.eigenvalues().cwiseAbs().maxCoeff();
 }
@@ -124,7 +125,7 @@ DiscreteMcFarlaneGlover discrete_mcfarlane_glover(const StateSpace& Gs, double f
     const MatrixXd& Q = r.ncf.Z;
     double lmax = 0.0;  // largest real part of the eigenvalues of QP (real and >= 0 in exact arithmetic)
     {
-        Eigen::EigenSolver<MatrixXd> es(Q * P, false);
+        dense::EigenSolver<MatrixXd> es(Q * P, false);
         if (es.info() != Eigen::Success) throw NumericalFailure("discrete_mcfarlane_glover: eigenvalues of QP did not converge");
         for (Index i = 0; i < n; ++i) lmax = std::max(lmax, es.eigenvalues()[i].real());
     }
@@ -162,7 +163,7 @@ DiscreteMcFarlaneGlover discrete_mcfarlane_glover(const StateSpace& Gs, double f
         r.rcond_gamma = rcond1(Gm);
         r.closed_form_ok = r.rcond_gamma >= kTol;
         if (r.closed_form_ok) {
-            Xc = Eigen::FullPivLU<MatrixXd>(Gm).solve(g2 * P);
+            Xc = dense::FullPivLU<MatrixXd>(Gm).solve(g2 * P);
             Xc = (0.5 * (Xc + Xc.transpose())).eval();
         }
     }
@@ -196,12 +197,12 @@ DiscreteMcFarlaneGlover discrete_mcfarlane_glover(const StateSpace& Gs, double f
     if (!(r.rcond_rx >= kTol))
         throw NumericalFailure("discrete_mcfarlane_glover (" + r.formula + "): Rx + Bx' X Bx is singular to working precision "
                                "(rcond " + fmt(r.rcond_rx) + " < sqrt(eps))");
-    const MatrixXd F = -Eigen::FullPivLU<MatrixXd>(Rxx).solve(Sx.transpose() + BxX * A);
+    const MatrixXd F = -dense::FullPivLU<MatrixXd>(Rxx).solve(Sx.transpose() + BxX * A);
     const MatrixXd F1 = F.topRows(p), F2 = F.bottomRows(m);
 
     // D̂k = (R2 + BᵀXB)⁻¹(BᵀXH − Dᵀ), positive definite for X ≥ 0.
     const MatrixXd BtX = B.transpose() * X;
-    const Eigen::LLT<MatrixXd> R2x(0.5 * (R2 + BtX * B + (R2 + BtX * B).transpose()));
+    const dense::LLT<MatrixXd> R2x(0.5 * (R2 + BtX * B + (R2 + BtX * B).transpose()));
     if (R2x.info() != Eigen::Success)
         throw NumericalFailure("discrete_mcfarlane_glover (" + r.formula + "): R2 + B' X B is not positive definite (X is not "
                                "positive semidefinite)");

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "linalg/dense.hpp"
 #include "lti/gramians.hpp"
 
 namespace dobshape {
@@ -9,7 +10,7 @@ namespace dobshape {
 namespace {
 
 MatrixXd sym_inv_sqrt(const MatrixXd& R) {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(R);
+    dense::SelfAdjointEigenSolver<MatrixXd> es(R);
     return es.eigenvectors() * es.eigenvalues().cwiseSqrt().cwiseInverse().asDiagonal() * es.eigenvectors().transpose();
 }
 
@@ -23,7 +24,7 @@ NcfMargin ncf_margin(const StateSpace& sys) {
     NcfMargin m;
     m.R = MatrixXd::Identity(ny, ny) + sys.D * sys.D.transpose();
     m.S = MatrixXd::Identity(nu, nu) + sys.D.transpose() * sys.D;
-    const Eigen::LLT<MatrixXd> Sl(m.S), Rl(m.R);  // both are >= I: Cholesky cannot fail
+    const dense::LLT<MatrixXd> Sl(m.S), Rl(m.R);  // both are >= I: Cholesky cannot fail
     const MatrixXd At = sys.A - sys.B * Sl.solve(sys.D.transpose() * sys.C);
     const MatrixXd BSB = sys.B * Sl.solve(sys.B.transpose());
     const MatrixXd CRC = sys.C.transpose() * Rl.solve(sys.C);
@@ -37,7 +38,7 @@ NcfMargin ncf_margin(const StateSpace& sys) {
     m.Z = m.care_z.X;
     // ρ(XZ): X, Z >= 0, so XZ is similar to Z^{1/2} X Z^{1/2} >= 0 and its eigenvalues are
     // real and non-negative; take the largest real part of the eigenvalues of XZ.
-    Eigen::EigenSolver<MatrixXd> es(m.X * m.Z, false);
+    dense::EigenSolver<MatrixXd> es(m.X * m.Z, false);
     double rho = 0.0;
     for (Index i = 0; i < es.eigenvalues().size(); ++i) rho = std::max(rho, std::abs(es.eigenvalues()[i]));
     m.gamma_min = std::sqrt(1.0 + rho);  // Eq. (5)
@@ -48,7 +49,7 @@ NcfMargin ncf_margin(const StateSpace& sys) {
 
 LeftCoprimeFactors normalized_lcf(const StateSpace& sys, const NcfMargin& m) {
     const Index ny = sys.ny();
-    const Eigen::LLT<MatrixXd> Rl(m.R);
+    const dense::LLT<MatrixXd> Rl(m.R);
     const MatrixXd H = -Rl.solve(sys.D * sys.B.transpose() + sys.C * m.Z).transpose();  // -(B Dᵀ + Z Cᵀ) R⁻¹
     const MatrixXd Ri = sym_inv_sqrt(m.R);
     LeftCoprimeFactors f;
@@ -61,7 +62,7 @@ LeftCoprimeFactors normalized_lcf(const StateSpace& sys, const NcfMargin& m) {
     D << Ri * sys.D, Ri;
     f.NM = StateSpace(A, B, Ri * sys.C, D);
     f.H = H;
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(m.R);
+    dense::SelfAdjointEigenSolver<MatrixXd> es(m.R);
     f.R_sqrt = es.eigenvectors() * es.eigenvalues().cwiseSqrt().asDiagonal() * es.eigenvectors().transpose();
     return f;
 }

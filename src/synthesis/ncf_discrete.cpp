@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/ncf.hpp"
@@ -14,13 +15,13 @@ namespace dobshape {
 namespace {
 
 MatrixXd sym_pow(const MatrixXd& R, double p) {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(R);
+    dense::SelfAdjointEigenSolver<MatrixXd> es(R);
     return es.eigenvectors() * es.eigenvalues().array().pow(p).matrix().asDiagonal() * es.eigenvectors().transpose();
 }
 
 /// Symmetric factor F with P ≈ F Fᵀ; rounding-level negative eigenvalues clipped to 0.
 MatrixXd psd_factor(const MatrixXd& P) {
-    Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (P + P.transpose()));
+    dense::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (P + P.transpose()));
     return es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
 }
 
@@ -57,13 +58,13 @@ DiscreteNcfMargin discrete_ncf_margin(const StateSpace& sys) {
     const StateSpace NMb = balance(m.NM);
     const MatrixXd P = dlyap(NMb.A, NMb.B * NMb.B.transpose());
     const MatrixXd Qo = dlyap(NMb.A.transpose(), NMb.C.transpose() * NMb.C);
-    const Eigen::JacobiSVD<MatrixXd> svd(psd_factor(Qo).transpose() * psd_factor(P));
+    const dense::JacobiSVD<MatrixXd> svd(psd_factor(Qo).transpose() * psd_factor(P));
     m.hankel_norm = svd.singularValues().size() ? svd.singularValues()(0) : 0.0;
     if (!(m.hankel_norm < 1.0))
         throw NumericalFailure("discrete_ncf_margin: Hankel norm of [N M] is not below 1 (" + std::to_string(m.hankel_norm) + ")");
     m.eps_max = std::sqrt(1.0 - m.hankel_norm * m.hankel_norm);
     m.gamma_min = 1.0 / m.eps_max;
-    Eigen::EigenSolver<MatrixXd> es(m.X * m.Z, false);
+    dense::EigenSolver<MatrixXd> es(m.X * m.Z, false);
     for (Index i = 0; i < es.eigenvalues().size(); ++i) m.rho_xz = std::max(m.rho_xz, std::abs(es.eigenvalues()[i]));
     // Normalization on the unit circle (64 points, θ in (0, π)).
     using cd = std::complex<double>;
@@ -71,9 +72,9 @@ DiscreteNcfMargin discrete_ncf_margin(const StateSpace& sys) {
     for (int k = 0; k < 64; ++k) {
         const double th = std::numbers::pi * (k + 0.5) / 64.0;
         const cd z = std::polar(1.0, th);
-        const MatrixXcd Fz = Dc + Cc * (z * MatrixXcd::Identity(Af.rows(), Af.rows()) - Ac).partialPivLu().solve(Bc);
+        const MatrixXcd Fz = Dc + Cc * dense::PartialPivLU<MatrixXcd>(z * MatrixXcd::Identity(Af.rows(), Af.rows()) - Ac).solve(Bc);
         const MatrixXcd E = Fz * Fz.adjoint() - MatrixXcd::Identity(ny, ny);
-        m.normalization_error = std::max(m.normalization_error, E.jacobiSvd().singularValues()(0));
+        m.normalization_error = std::max(m.normalization_error, dense::JacobiSVD<MatrixXcd>(E).singularValues()(0));
     }
     return m;
 }
@@ -97,14 +98,14 @@ StateSpace bilinear_to_continuous(const StateSpace& sys) {
     if (sys.is_continuous()) throw InvalidArgument("bilinear_to_continuous: the model must be discrete-time");
     const Index n = sys.nx();
     const MatrixXd I = MatrixXd::Identity(n, n);
-    const Eigen::PartialPivLU<MatrixXd> lu(I + sys.A);
+    const dense::PartialPivLU<MatrixXd> lu(I + sys.A);
     // rcond <= 16 n eps: no reliable digit in the solves (a pole at z = -1).
     if (n > 0 && !(lu.rcond() > 16.0 * static_cast<double>(n) * std::numeric_limits<double>::epsilon()))
         throw NumericalFailure("bilinear_to_continuous: I + A is singular (a pole at z = -1)");
     const double r2 = std::sqrt(2.0);
     const MatrixXd Ac = lu.solve(sys.A - I);
     const MatrixXd Bc = r2 * lu.solve(sys.B);
-    const MatrixXd Cc = r2 * Eigen::PartialPivLU<MatrixXd>((I + sys.A).transpose()).solve(MatrixXd(sys.C.transpose())).transpose();  // C (I + A)⁻¹
+    const MatrixXd Cc = r2 * dense::PartialPivLU<MatrixXd>((I + sys.A).transpose()).solve(MatrixXd(sys.C.transpose())).transpose();  // C (I + A)⁻¹
     const MatrixXd Dc = sys.D - sys.C * lu.solve(sys.B);
     return StateSpace(Ac, Bc, Cc, Dc, 0.0);
 }
