@@ -9,6 +9,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "io/spec.hpp"
+#include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
 #include "linalg/schur.hpp"
 #include "lti/interconnect.hpp"
@@ -40,11 +41,11 @@ bool square_root_balance(const StateSpace& G, StateSpace& out, VectorXd& hsv, st
         return false;
     }
     auto sqrt_factor = [](const MatrixXd& W) {  // W = L Lᵀ via the symmetric eigendecomposition
-        Eigen::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (W + W.transpose()));
+        dense::SelfAdjointEigenSolver<MatrixXd> es(0.5 * (W + W.transpose()));
         return (es.eigenvectors() * es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal()).eval();
     };
     const MatrixXd Lc = sqrt_factor(P), Lo = sqrt_factor(Qo);
-    Eigen::JacobiSVD<MatrixXd> svd(Lo.transpose() * Lc, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    dense::JacobiSVD<MatrixXd> svd(Lo.transpose() * Lc, Eigen::ComputeFullU | Eigen::ComputeFullV);
     hsv = svd.singularValues();
     // a Hankel singular value at rounding level of the largest one means a (numerically)
     // non-minimal model: the balancing transformation would be singular. n·1e3·eps relative.
@@ -122,8 +123,7 @@ void c_matrix(std::ostringstream& o, const std::string& type, const std::string&
 MatrixXd real_basis(const MatrixXcd& U, Index k) {
     MatrixXd W(U.rows(), 2 * U.cols());
     W << U.real(), U.imag();
-    Eigen::ColPivHouseholderQR<MatrixXd> qr(W);
-    return qr.householderQ() * MatrixXd::Identity(U.rows(), k);
+    return dense::colpiv_qr_q_leading(W, k);
 }
 
 /// G (continuous, minimal) with its m poles of smallest magnitude, known to be integrators, as an
@@ -158,16 +158,14 @@ StateSpace split_integrators(const StateSpace& G0, Index m, const std::string& n
     const OrderedSchur S = ordered_schur_real(G.A, [thr](std::complex<double> l) { return std::abs(l) <= thr; });
     if (S.selected != m) throw NumericalFailure("export " + name + ": the Schur split of the integrators failed");
     const MatrixXd V1 = real_basis(S.U.leftCols(m), m);
-    const Eigen::HouseholderQR<MatrixXd> qr(V1);
-    MatrixXd W = qr.householderQ();  // n x n orthogonal, first m columns span the integrators' subspace
+    MatrixXd W = dense::householder_qr_q(V1);  // n x n orthogonal, first m columns span the integrators' subspace
     // Triangularize the (nearly nilpotent) m x m block: the j-th basis vector is the direction
     // the remaining block maps nearest to 0 (its last right singular vector).
     for (Index j = 0; j + 1 < m; ++j) {
         const MatrixXd A1 = W.transpose() * G.A * W;
         const Index r = m - j;
-        const Eigen::JacobiSVD<MatrixXd> svd(A1.block(j, j, r, r), Eigen::ComputeFullV);
-        const Eigen::HouseholderQR<MatrixXd> h(svd.matrixV().rightCols(1));
-        const MatrixXd H = h.householderQ();  // r x r orthogonal, first column +-v
+        const dense::JacobiSVD<MatrixXd> svd(A1.block(j, j, r, r), Eigen::ComputeFullV);
+        const MatrixXd H = dense::householder_qr_q(svd.matrixV().rightCols(1));  // r x r orthogonal, first column +-v
         W.middleCols(j, r) = (W.middleCols(j, r) * H).eval();
     }
     MatrixXd A = W.transpose() * G.A * W;

@@ -1,5 +1,6 @@
 #include "export/sos.hpp"
 
+#include "linalg/dense.hpp"
 #include "verify/checks.hpp"
 
 #include <algorithm>
@@ -370,7 +371,7 @@ QuantizationReport quantization(const StateSpace& Gd, const std::vector<double>&
         double bound = kUnitFloat * inexact(Gd.D(0, 0));
         if (n > 0) {
             const MatrixXcd M = z * MatrixXcd::Identity(n, n) - Gd.A.cast<cd>();
-            const Eigen::PartialPivLU<MatrixXcd> lu(M), lut(M.transpose());
+            const dense::PartialPivLU<MatrixXcd> lu(M), lut(M.transpose());
             const Eigen::VectorXd v = lu.solve(Gd.B.cast<cd>()).cwiseAbs();
             const Eigen::RowVectorXd wr = lut.solve(Gd.C.transpose().cast<cd>()).cwiseAbs().transpose();
             bound += kUnitFloat * ((wr * absA * v)(0, 0) + (absC * v)(0, 0) + (wr * absB)(0, 0));

@@ -22,6 +22,7 @@
 #include "core/error.hpp"
 #include "core/io_error.hpp"
 #include "io/result_json.hpp"
+#include "linalg/dense.hpp"
 #include "lti/discretize.hpp"
 #include "lti/interconnect.hpp"
 #include "report/ledger.hpp"
@@ -105,7 +106,7 @@ Zpk siso_zpk(const StateSpace& G) {
 double max_re(const MatrixXd& A) {
     double m = -std::numeric_limits<double>::infinity();
     if (A.rows() == 0) return m;
-    const VectorXcd e = A.eigenvalues();
+    const VectorXcd e = dense::eigenvalues(A);
     for (Index i = 0; i < e.size(); ++i) m = std::max(m, e[i].real());
     return m;
 }
@@ -181,7 +182,7 @@ FrequencyGrid frequency_grid(const DesignSpec& spec, const StateSpace& L, const 
     for (double x : crossings([&](double x) { return fl.sigma_max(x); }, wide, 1.0)) marks.push_back(x);
     if (L.nu() > 1) {
         const auto smin = [&](double x) {
-            const Eigen::JacobiSVD<MatrixXcd> svd(fl.at(x));
+            const dense::JacobiSVD<MatrixXcd> svd(fl.at(x));
             return svd.singularValues().minCoeff();
         };
         for (double x : crossings(smin, wide, 1.0)) marks.push_back(x);
@@ -804,7 +805,7 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
     // ---- report.md ---------------------------------------------------------------------------
     const double eps = run.design.margin.eps_max, gmin = run.design.margin.gamma_min;
     const MatrixXcd S0 = fsens.at(0.0);  // s = 0, or z = 1
-    const Eigen::JacobiSVD<MatrixXcd> s0svd(S0);
+    const dense::JacobiSVD<MatrixXcd> s0svd(S0);
     const double s0_max = s0svd.singularValues().maxCoeff(), s0_min = s0svd.singularValues().minCoeff();
     const bool integral = run.loop_integrators > 0;
     const std::string name = fs::path(spec_path).filename().string();

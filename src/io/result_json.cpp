@@ -8,6 +8,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "export/sos.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/dob.hpp"
 #include "synthesis/ncf.hpp"
@@ -223,7 +224,7 @@ void verify_continuous_loop_and_riccati(const DesignRun& r, verify::Report& v) {
         const MatrixXd& B = d.Gs.B;
         const MatrixXd& C = d.Gs.C;
         const MatrixXd& D = d.Gs.D;
-        const Eigen::LLT<MatrixXd> Sl(d.margin.S), Rl(d.margin.R);
+        const dense::LLT<MatrixXd> Sl(d.margin.S), Rl(d.margin.R);
         const MatrixXd At = A - B * Sl.solve(D.transpose() * C);
         const MatrixXd BSB = B * Sl.solve(B.transpose());
         const MatrixXd CRC = C.transpose() * Rl.solve(C);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape {
@@ -78,7 +79,7 @@ StateSpace upper_lft(const StateSpace& P, const MatrixXd& Delta, Index nw) {
     const MatrixXd D21 = P.D.bottomLeftCorner(ny, nw), D22 = P.D.bottomRightCorner(ny, nu);
     // w = Δ z, z = C1 x + D11 w + D12 u  ⇒  w = (I − ΔD11)⁻¹ Δ (C1 x + D12 u)
     const MatrixXd I = MatrixXd::Identity(nw, nw);
-    Eigen::FullPivLU<MatrixXd> lu(I - Delta * D11);
+    dense::FullPivLU<MatrixXd> lu(I - Delta * D11);
     if (!lu.isInvertible()) throw NumericalFailure("upper_lft: I - Delta D11 is singular (ill-posed)");
     const MatrixXd W = lu.solve(Delta);  // (I − ΔD11)⁻¹Δ
     return StateSpace(P.A + B1 * W * C1, B2 + B1 * W * D12, C2 + D21 * W * C1, D22 + D21 * W * D12, P.Ts);
@@ -96,7 +97,7 @@ StateSpace uncertain_closed_loop(const UncertainPlant& up, const StateSpace& con
 MatrixXd closed_loop_a(const StateSpace& M, const MatrixXd& Delta) {
     if (Delta.rows() != M.nu() || Delta.cols() != M.ny())
         throw InvalidArgument("closed_loop_a: Delta must be (inputs of M) x (outputs of M)");
-    Eigen::FullPivLU<MatrixXd> lu(MatrixXd::Identity(M.ny(), M.ny()) - M.D * Delta);
+    dense::FullPivLU<MatrixXd> lu(MatrixXd::Identity(M.ny(), M.ny()) - M.D * Delta);
     if (!lu.isInvertible()) throw NumericalFailure("closed_loop_a: I - D Delta is singular (ill-posed)");
     return M.A + M.B * Delta * lu.solve(M.C);
 }

@@ -6,9 +6,7 @@
 #include <limits>
 #include <vector>
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/SVD>
-
+#include "linalg/dense.hpp"
 #include "lti/discretize.hpp"
 
 namespace dobshape {
@@ -66,7 +64,7 @@ void SampledDataLoop::build_fast_recursion() {
     Adense_ = cl.A;
     modal_ = false;
     if (n == 0 || !cl.A.allFinite()) return;
-    Eigen::EigenSolver<MatrixXd> es(cl.A, true);
+    dense::EigenSolver<MatrixXd> es(cl.A, true);
     if (es.info() != Eigen::Success) return;
     const VectorXcd lam = es.eigenvalues();
     const MatrixXcd V = es.eigenvectors();
@@ -118,7 +116,7 @@ void SampledDataLoop::build_fast_recursion() {
         T.col(nr + np + i) /= cn;
     }
     // κ(T) ≤ 1e6 keeps the added rounding below ~1e6·eps ≈ 2e-10 relative (see the header).
-    const Eigen::JacobiSVD<MatrixXd> svd(T);
+    const dense::JacobiSVD<MatrixXd> svd(T);
     const VectorXd sv = svd.singularValues();
     if (!(sv(n - 1) > 0.0) || sv(0) / sv(n - 1) > 1e6) return;
     // Residual of A T = T Ã must be at rounding level: 100·n·eps·‖A‖·‖T‖ (backward error of the
@@ -126,7 +124,7 @@ void SampledDataLoop::build_fast_recursion() {
     const double eps = std::numeric_limits<double>::epsilon();
     const double res = (cl.A * T - T * At).norm();
     if (!(res <= 100.0 * static_cast<double>(n) * eps * cl.A.norm() * sv(0))) return;
-    const Eigen::PartialPivLU<MatrixXd> lu(T);
+    const dense::PartialPivLU<MatrixXd> lu(T);
     Bt_ = lu.solve(cl.B);
     Ct_ = cl.C * T;
     lam_ = lr;

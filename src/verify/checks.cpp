@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "analysis/freqresp.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape::verify {
@@ -237,7 +238,7 @@ double closed_loop_abscissa_direct(const StateSpace& G, const StateSpace& K) {
     const Index n = G.nx(), nk = K.nx(), ny = G.ny();
     // y = C x + D u, u = Ck xk + Dk y  =>  (I - D Dk) y = C x + D Ck xk.
     const MatrixXd E = MatrixXd::Identity(ny, ny) - G.D * K.D;
-    const Eigen::FullPivLU<MatrixXd> lu(E);
+    const dense::FullPivLU<MatrixXd> lu(E);
     if (!lu.isInvertible() || lu.rcond() < 1e3 * kEps) return kInf;
     MatrixXd Cy(ny, n + nk);
     Cy << G.C, G.D * K.C;
@@ -254,7 +255,7 @@ double closed_loop_abscissa_direct(const StateSpace& G, const StateSpace& K) {
     // Balancing (an exact power-of-two similarity) makes the eigenvalues of a stiff loop accurate.
     const StateSpace bal = balance(StateSpace(A, MatrixXd::Zero(n + nk, 0), MatrixXd::Zero(0, n + nk),
                                               MatrixXd::Zero(0, 0), G.Ts));
-    const VectorXcd p = Eigen::EigenSolver<MatrixXd>(bal.A, false).eigenvalues();
+    const VectorXcd p = dense::EigenSolver<MatrixXd>(bal.A, false).eigenvalues();
     double m = -kInf;
     for (Index i = 0; i < p.size(); ++i) m = std::max(m, G.is_continuous() ? p[i].real() : std::abs(p[i]));
     return m;
@@ -274,9 +275,9 @@ std::vector<double> evaluation_rounding_bound(const StateSpace& sys, const std::
     for (std::size_t k = 0; k < w.size(); ++k) {
         const cd s = b.is_continuous() ? cd(0.0, w[k]) : std::exp(cd(0.0, w[k] * b.Ts));
         const MatrixXcd M = s * MatrixXcd::Identity(n, n) - A;
-        const Eigen::PartialPivLU<MatrixXcd> lu(M);
+        const dense::PartialPivLU<MatrixXcd> lu(M);
         const MatrixXcd x = lu.solve(B);
-        const MatrixXcd y = lu.transpose().solve(Ct);  // y = (sI - A)^-T C^T
+        const MatrixXcd y = lu.solve_transposed(Ct);  // y = (sI - A)^-T C^T
         const double xn = x.norm(), yn = y.norm();
         out[k] = std::isfinite(xn) && std::isfinite(yn)
                      ? 10.0 * static_cast<double>(n) * kEps * (an * xn * yn + bn * yn + cn * xn + dn)
@@ -296,12 +297,12 @@ long double sigma_max_long_double(const StateSpace& sys, double w) {
         const cl s = sys.is_continuous() ? cl(0.0L, static_cast<long double>(w)) : cl(std::cos(th), std::sin(th));
         MXl M = -sys.A.cast<long double>().cast<cl>();
         for (Index i = 0; i < n; ++i) M(i, i) += s;
-        const MXl X = M.partialPivLu().solve(MXl(sys.B.cast<long double>().cast<cl>()));
+        const MXl X = dense::PartialPivLU<MXl>(M).solve(MXl(sys.B.cast<long double>().cast<cl>()));
         G += sys.C.cast<long double>().cast<cl>() * X;
     }
     if (G.size() == 0) return 0.0L;
     if (G.cols() == 1 || G.rows() == 1) return std::sqrt(G.cwiseAbs2().sum());
-    return Eigen::JacobiSVD<MXl>(G).singularValues()(0);
+    return dense::JacobiSVD<MXl>(G).singularValues()(0);
 }
 
 CheckedReduction reduce_checked(const StateSpace& sys) {
