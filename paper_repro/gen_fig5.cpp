@@ -20,6 +20,7 @@
 #include "analysis/frequency_grid.hpp"
 #include "design.hpp"
 #include "generator.hpp"
+#include "linalg/dense.hpp"
 #include "synthesis/dob.hpp"
 
 using namespace dobshape;
@@ -144,7 +145,7 @@ int main(int argc, char** argv) {
             std::vector<cd> pa, pz;
             const VectorXcd ea = q4.sys.poles();
             for (Index i = 0; i < ea.size(); ++i) pa.push_back(ea(i));
-            Eigen::EigenSolver<MatrixXd> es(q4.sys.A - q4.sys.B * q4.sys.C, false);
+            dense::EigenSolver<MatrixXd> es(q4.sys.A - q4.sys.B * q4.sys.C, false);
             for (Index i = 0; i < es.eigenvalues().size(); ++i) pz.push_back(es.eigenvalues()(i));
             // den = det(sI - A); num = det(sI - A + BC) - det(sI - A)   (D = 0 after truncation)
             d4 = poly(pa);

@@ -24,6 +24,7 @@
 #include "analysis/frequency_grid.hpp"
 #include "design.hpp"
 #include "generator.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "robust/mu.hpp"
 #include "robust/uncertainty.hpp"
@@ -153,7 +154,7 @@ LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading 
         for (double d2 : {-1.0, 0.61, 1.0}) {
             VectorXd dv(2);
             dv << d1, d2;
-            VectorXcd pa = closed_loop_a(L.M, up.structure_matrix(dv)).eigenvalues();
+            VectorXcd pa = dense::eigenvalues(closed_loop_a(L.M, up.structure_matrix(dv)));
             VectorXcd pb = balance(dob_closed_loop(second_order_perturbed(u, d1, d2), L.controller)).poles();
             // match every pole of the LFT loop to the nearest direct one; relative to |p|
             for (Index i = 0; i < pa.size(); ++i) {
@@ -346,7 +347,7 @@ int main(int argc, char** argv) {
                 worst_gap = std::min(worst_gap, (b.upper.bound - b.lower.bound) / std::max(b.upper.bound, 1e-300));
                 if (b.lower.bound > 0.0) {
                     // residual relative to the size of the terms of I - M Delta (|Delta| = 1/lower)
-                    const double mn = Eigen::JacobiSVD<MatrixXcd>(fm.at(L->sweep.w[i])).singularValues()(0);
+                    const double mn = dense::JacobiSVD<MatrixXcd>(fm.at(L->sweep.w[i])).singularValues()(0);
                     worst_cert = std::max(worst_cert, b.lower.sigma_min / (1.0 + mn / b.lower.bound));
                     worst_cert_abs = std::max(worst_cert_abs, b.lower.sigma_min);
                 }

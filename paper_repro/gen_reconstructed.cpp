@@ -25,6 +25,7 @@
 #include "analysis/frequency_grid.hpp"
 #include "design.hpp"
 #include "generator.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
 #include "robust/mu.hpp"
@@ -251,7 +252,7 @@ int main(int argc, char** argv) {
                      e_asp_0 = max_tracking_error(s_asp_0, t_ss);
         double rho_rec = 0.0;
         for (const SampledDataLoop* l : {&loop_rec_b, &loop_rec_a, &loop_rec_0}) {
-            const VectorXcd ev = l->closed_loop().A.eigenvalues();
+            const VectorXcd ev = dense::eigenvalues(l->closed_loop().A);
             for (Index i = 0; i < ev.size(); ++i) rho_rec = std::max(rho_rec, std::abs(ev[i]));
         }
         // ------------------------------------------------------------ Fig. 9: mu and k_max

@@ -11,6 +11,7 @@
 #include "case_study.hpp"
 #include "core/error.hpp"
 #include "design.hpp"
+#include "linalg/dense.hpp"
 #include "robust/mu.hpp"
 #include "robust/uncertainty.hpp"
 #include "synthesis/classical_dob.hpp"
@@ -23,7 +24,7 @@ namespace {
 
 double abscissa(const MatrixXd& A) {
     if (A.rows() == 0) return -std::numeric_limits<double>::infinity();
-    const VectorXcd e = A.eigenvalues();
+    const VectorXcd e = dense::eigenvalues(A);
     double m = -std::numeric_limits<double>::infinity();
     for (Index i = 0; i < e.size(); ++i) m = std::max(m, e[i].real());
     return m;
