@@ -93,6 +93,9 @@ file(GLOB DOBSHAPE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cp
 add_executable(dobshape_tests ${DOBSHAPE_TEST_SOURCES})
 target_link_libraries(dobshape_tests PRIVATE dobshape_paper Catch2::Catch2)
 target_compile_options(dobshape_tests PRIVATE ${DOBSHAPE_WARNINGS})
+# Catch2's own main (the test runner, no test code) at -O1: 37 s of user time instead of 56 s
+# at -O3 (README "Build times"); the test units themselves stay at -O3.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 list(APPEND CMAKE_MODULE_PATH ${Catch2_DIR})
 include(Catch)
 catch_discover_tests(dobshape_tests)

@@ -6,6 +6,7 @@
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
 #include "bench.hpp"
+#include "linalg/dense.hpp"
 
 namespace {
 
@@ -41,7 +42,7 @@ StateSpace stiff_generic(int n_inputs, int n_outputs, int extra_modes) {
     MatrixXd R(n, n);
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j) R(i, j) = std::sin(0.3 + 1.7 * i * n + 2.9 * j);
-    const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(R).householderQ();
+    const MatrixXd Q = dobshape::dense::householder_qr_q(R);
     return StateSpace(Q.transpose() * A * Q, Q.transpose() * B, C * Q, D);
 }
 

@@ -5,6 +5,7 @@
 
 #include "bench.hpp"
 #include "linalg/care.hpp"
+#include "linalg/dense.hpp"
 
 namespace {
 
@@ -23,7 +24,7 @@ CareProblem make_problem(Eigen::Index n) {
     };
     CareProblem p;
     p.A = randn(n, n);
-    const double a = Eigen::EigenSolver<Eigen::MatrixXd>(p.A, false).eigenvalues().real().maxCoeff();
+    const double a = dobshape::dense::EigenSolver<Eigen::MatrixXd>(p.A, false).eigenvalues().real().maxCoeff();
     p.A -= (a + 0.5) * Eigen::MatrixXd::Identity(n, n);  // spectral abscissa -0.5
     const Eigen::MatrixXd B = randn(n, 2), C = randn(2, n);
     p.G = B * B.transpose();

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "linalg/dense.hpp"
 #include "lti/state_space.hpp"
 
 namespace dobshape::test::slicot {
@@ -95,7 +96,7 @@ inline PrintedBound printed_precision_bound(const StateSpace& K, std::complex<do
     using cd = std::complex<double>;
     const Eigen::Index n = K.nx();
     const Eigen::MatrixXcd R =
-        (p * Eigen::MatrixXcd::Identity(n, n) - K.A.cast<cd>()).partialPivLu().solve(Eigen::MatrixXcd::Identity(n, n));
+        dobshape::dense::PartialPivLU<Eigen::MatrixXcd>(p * Eigen::MatrixXcd::Identity(n, n) - K.A.cast<cd>()).solve(Eigen::MatrixXcd::Identity(n, n));
     const Eigen::MatrixXd P = (R * K.B.cast<cd>()).cwiseAbs();
     const Eigen::MatrixXd Q = (K.C.cast<cd>() * R).cwiseAbs();
     PrintedBound b;

@@ -10,6 +10,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
+#include "linalg/dense.hpp"
 #include "matchers.hpp"
 
 using namespace dobshape;
@@ -65,9 +66,9 @@ double dense_sigma_max(const StateSpace& sys, double w) {
     MatrixXcd G = sys.D.cast<cd>();
     if (n > 0) {
         const MatrixXcd M = s * MatrixXcd::Identity(n, n) - sys.A.cast<cd>();
-        G += sys.C.cast<cd>() * M.partialPivLu().solve(sys.B.cast<cd>());
+        G += sys.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(M).solve(sys.B.cast<cd>());
     }
-    return Eigen::JacobiSVD<MatrixXcd>(G).singularValues()(0);
+    return dense::JacobiSVD<MatrixXcd>(G).singularValues()(0);
 }
 
 struct GridMax {
@@ -115,7 +116,7 @@ StateSpace mimo_example(double d_scale) {
     for (Index i = 0; i < C.size(); ++i) C.data()[i] = u(gen) * 10.0;
     for (Index i = 0; i < R.size(); ++i) R.data()[i] = u(gen);
     for (Index i = 0; i < D.size(); ++i) D.data()[i] = u(gen) * d_scale;
-    const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(R).householderQ();
+    const MatrixXd Q = dense::householder_qr_q(R);
     return StateSpace(Q.transpose() * A * Q, Q.transpose() * B, C * Q, D);
 }
 
@@ -200,7 +201,7 @@ TEST_CASE("freqresp: dense MIMO model agrees with a dense LU reference", "[analy
     const auto G = freqresp(sys, w);
     for (std::size_t k = 0; k < w.size(); ++k) {
         const MatrixXcd M = cd(0.0, w[k]) * MatrixXcd::Identity(6, 6) - sys.A.cast<cd>();
-        const MatrixXcd ref = sys.C.cast<cd>() * M.partialPivLu().solve(sys.B.cast<cd>()) + sys.D.cast<cd>();
+        const MatrixXcd ref = sys.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(M).solve(sys.B.cast<cd>()) + sys.D.cast<cd>();
         // both are backward stable; the modes have damping >= 1 %, so conditioning <= ~100:
         // agreement to 1e-12 relative to the largest entry.
         CHECK((G[k] - ref).cwiseAbs().maxCoeff() <= 1e-12 * ref.cwiseAbs().maxCoeff());
@@ -270,7 +271,7 @@ TEST_CASE("evalfr, sigma and static gains", "[analysis][freqresp]") {
     REQUIRE(S.cols() == 30);
     for (Index k = 0; k < S.cols(); ++k) {
         CHECK(S(0, k) >= S(1, k));  // descending
-        const VectorXd ref = Eigen::JacobiSVD<MatrixXcd>(G[static_cast<std::size_t>(k)]).singularValues();
+        const VectorXd ref = dense::JacobiSVD<MatrixXcd>(G[static_cast<std::size_t>(k)]).singularValues();
         CHECK_THAT(MatrixXd(S.col(k)), dobshape::test::IsNear(ref, 0.0, 4 * kEps * ref(0)));
     }
 
@@ -368,7 +369,7 @@ TEST_CASE("hinf_norm: stiff model (poles 0.1, 1.2e7 rad/s and the resonance)", "
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         MatrixXd R(4, 4);
         for (Index i = 0; i < R.size(); ++i) R.data()[i] = u(gen);
-        const MatrixXd Q = Eigen::HouseholderQR<MatrixXd>(R).householderQ();
+        const MatrixXd Q = dense::householder_qr_q(R);
         const StateSpace sys(Q.transpose() * s0.A * Q, Q.transpose() * s0.B, s0.C * Q, s0.D);
         HinfNormOptions raw;
         raw.polish_peak = false;

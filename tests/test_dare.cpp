@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "linalg/dare.hpp"
+#include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
 #include "lti/discretize.hpp"
 #include "matchers.hpp"
@@ -67,7 +68,7 @@ TEST_CASE("dare: MIMO residual at rounding level and the Stein-equation identity
     // Stein solve with rho(Ak) < 1: forward error ~ eps * cond; 1e-10 relative is generous.
     CHECK_THAT(res.X, test::IsNear(Xs, 1e-10));
     // X >= 0 for Q >= 0
-    CHECK(Eigen::SelfAdjointEigenSolver<MatrixXd>(res.X).eigenvalues().minCoeff() > -1e-12 * res.X.norm());
+    CHECK(dense::SelfAdjointEigenSolver<MatrixXd>(res.X).eigenvalues().minCoeff() > -1e-12 * res.X.norm());
 }
 
 TEST_CASE("dare: cross term S equals the reduced problem", "[linalg][dare]") {
@@ -80,7 +81,7 @@ TEST_CASE("dare: cross term S equals the reduced problem", "[linalg][dare]") {
     const MatrixXd Q = Cq.transpose() * Cq, S = Cq.transpose() * Dq, R = MatrixXd::Identity(m, m) + Dq.transpose() * Dq;
     const DareResult a = dare(A, B, Q, R, S);
     REQUIRE(a.ok);
-    const MatrixXd Ri = R.inverse();
+    const MatrixXd Ri = dense::PartialPivLU<MatrixXd>(R).inverse();
     const DareResult b = dare(A - B * Ri * S.transpose(), B, Q - S * Ri * S.transpose(), R);
     REQUIRE(b.ok);
     // same equation after an exact algebraic reduction: rounding in the two formations, 1e-11
@@ -149,8 +150,8 @@ TEST_CASE("discrete NCF margin: normalized factors, Hankel and bilinear routes a
     for (double th : {0.01, 0.3, 2.0}) {
         using cd = std::complex<double>;
         const cd zz = std::polar(1.0, th), s(0.0, std::tan(0.5 * th));
-        const cd gd = (Gd.D.cast<cd>() + Gd.C.cast<cd>() * (zz * Eigen::MatrixXcd::Identity(2, 2) - Gd.A.cast<cd>()).inverse() * Gd.B.cast<cd>())(0, 0);
-        const cd gc = (Gc.D.cast<cd>() + Gc.C.cast<cd>() * (s * Eigen::MatrixXcd::Identity(2, 2) - Gc.A.cast<cd>()).inverse() * Gc.B.cast<cd>())(0, 0);
+        const cd gd = (Gd.D.cast<cd>() + Gd.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(zz * Eigen::MatrixXcd::Identity(2, 2) - Gd.A.cast<cd>()).inverse() * Gd.B.cast<cd>())(0, 0);
+        const cd gc = (Gc.D.cast<cd>() + Gc.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(s * Eigen::MatrixXcd::Identity(2, 2) - Gc.A.cast<cd>()).inverse() * Gc.B.cast<cd>())(0, 0);
         // 2x2 resolvents near a resonance with peak ~1/(2 zeta): 1e-10 relative
         CHECK(std::abs(gd - gc) <= 1e-10 * std::abs(gd));
     }

@@ -12,6 +12,7 @@
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
 #include "hinf_random_designs.hpp"
+#include "linalg/dense.hpp"
 
 using namespace dobshape;
 
@@ -28,7 +29,7 @@ MXl response_ld(const StateSpace& sys, double w) {
     if (n == 0) return G;
     MXl M = -sys.A.cast<long double>().cast<cl>();
     for (Index i = 0; i < n; ++i) M(i, i) += cl(0.0L, static_cast<long double>(w));
-    G += sys.C.cast<long double>().cast<cl>() * M.partialPivLu().solve(MXl(sys.B.cast<long double>().cast<cl>()));
+    G += sys.C.cast<long double>().cast<cl>() * dense::PartialPivLU<MXl>(M).solve(MXl(sys.B.cast<long double>().cast<cl>()));
     return G;
 }
 
@@ -82,7 +83,7 @@ AccuracyStats measure(const std::vector<std::uint32_t>& seeds) {
         }
         if (worst > 1e-6) ++st.above_1e6;
         if (!(worst <= st.worst)) st.worst = worst, st.worst_seed = seed, st.worst_w = ww;
-        const VectorXcd ph = Eigen::EigenSolver<MatrixXd>(fr.hessenberg(), false).eigenvalues();
+        const VectorXcd ph = dense::EigenSolver<MatrixXd>(fr.hessenberg(), false).eigenvalues();
         bool bad = false;
         for (Index i = 0; i < ph.size(); ++i) bad = bad || !(ph(i).real() < 0.0);
         if (bad) ++st.unstable_reported;

@@ -11,6 +11,7 @@
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
 #include "analysis/reduction.hpp"
+#include "linalg/dense.hpp"
 #include "lti/gramians.hpp"
 #include "synthesis/ncf.hpp"
 #include "design.hpp"
@@ -44,7 +45,7 @@ StateSpace random_stable(std::mt19937& rng, Index n, Index m, Index p) {
         }
     }
     MatrixXd T = MatrixXd::NullaryExpr(n, n, [&] { return u(rng); }) + 2.0 * MatrixXd::Identity(n, n);
-    const MatrixXd Ar = T * A * T.inverse();
+    const MatrixXd Ar = T * A * dense::PartialPivLU<MatrixXd>(T).inverse();
     return StateSpace(Ar, MatrixXd::NullaryExpr(n, m, [&] { return u(rng); }),
                       MatrixXd::NullaryExpr(p, n, [&] { return u(rng); }), MatrixXd::Zero(p, m));
 }

@@ -1,5 +1,5 @@
 // Integral action in the loop-shaping weights and plants with poles on the imaginary axis
-// (issue 12): the textbook weight W1 = k (s + a)/s, double-integrator plants, MIMO and open-loop
+// (poles at s = 0): the textbook weight W1 = k (s + a)/s, double-integrator plants, MIMO and open-loop
 // unstable plants. Accepted designs are checked for what the method promises (closed loop
 // stable, certified Eq. (4) norm <= gamma, Q(0) = 1 with an integrator in K_DOB) and against
 // references computed outside the project: closed forms, and GNU Octave's control package.

@@ -9,6 +9,7 @@
 
 #include "linalg/balance.hpp"
 #include "linalg/care.hpp"
+#include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
 #include "linalg/schur.hpp"
 #include "lti/state_space.hpp"
@@ -34,7 +35,7 @@ MatrixXd randn(Index r, Index c, std::mt19937& rng) {
 /// Random stable matrix: Gaussian matrix shifted so that its spectral abscissa is -0.5.
 MatrixXd random_stable(Index n, std::mt19937& rng) {
     MatrixXd A = randn(n, n, rng);
-    const double a = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues().real().maxCoeff();
+    const double a = dense::EigenSolver<MatrixXd>(A, false).eigenvalues().real().maxCoeff();
     A -= (a + 0.5) * MatrixXd::Identity(n, n);
     return A;
 }
@@ -50,7 +51,7 @@ MatrixXd care_by_sign(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q) {
     MatrixXd Z(N, N);
     Z << A, -G, -Q, -A.transpose();
     for (int k = 0; k < 100; ++k) {
-        Eigen::PartialPivLU<MatrixXd> lu(Z);
+        dense::PartialPivLU<MatrixXd> lu(Z);
         double logdet = 0.0;
         for (Index i = 0; i < N; ++i) logdet += std::log(std::abs(lu.matrixLU()(i, i)));
         const double c = std::exp(-logdet / static_cast<double>(N));
@@ -63,7 +64,7 @@ MatrixXd care_by_sign(const MatrixXd& A, const MatrixXd& G, const MatrixXd& Q) {
     MatrixXd L(N, n), R(N, n);
     L << Z.topRightCorner(n, n), Z.bottomRightCorner(n, n) + I;
     R << Z.topLeftCorner(n, n) + I, Z.bottomLeftCorner(n, n);
-    MatrixXd X = -L.colPivHouseholderQr().solve(R);
+    MatrixXd X = -dense::colpiv_qr_solve(L, R);
     return 0.5 * (X + X.transpose());
 }
 
@@ -84,8 +85,8 @@ TEST_CASE("balance_scaling equilibrates a badly scaled matrix with powers of two
     // Exactness: undoing the scaling reproduces A bit for bit (powers of two).
     CHECK((d.asDiagonal() * B * d.cwiseInverse().asDiagonal() - A).cwiseAbs().maxCoeff() == 0.0);
     // Similarity: the eigenvalues are unchanged (to rounding of the eigen-solver on ||A||).
-    VectorXcd la = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues();
-    VectorXcd lb = Eigen::EigenSolver<MatrixXd>(B, false).eigenvalues();
+    VectorXcd la = dense::EigenSolver<MatrixXd>(A, false).eigenvalues();
+    VectorXcd lb = dense::EigenSolver<MatrixXd>(B, false).eigenvalues();
     auto key = [](cd a, cd b) { return a.real() < b.real() || (a.real() == b.real() && a.imag() < b.imag()); };
     std::sort(la.data(), la.data() + la.size(), key);
     std::sort(lb.data(), lb.data() + lb.size(), key);
@@ -113,7 +114,7 @@ TEST_CASE("ordered_schur: M U = U T, U unitary, T triangular, selected first", "
         CHECK((M * s.U - s.U * s.T).norm() <= 64.0 * dn * kEps * M.norm());
         CHECK((s.U.adjoint() * s.U - MatrixXcd::Identity(n, n)).norm() <= 64.0 * dn * kEps);
         CHECK(s.T.triangularView<Eigen::StrictlyLower>().toDenseMatrix().norm() == 0.0);
-        const VectorXcd ev = Eigen::EigenSolver<MatrixXd>(Mr, false).eigenvalues();
+        const VectorXcd ev = dense::EigenSolver<MatrixXd>(Mr, false).eigenvalues();
         Index expected = 0;
         for (Index i = 0; i < n; ++i) expected += ev(i).real() < 0.0 ? 1 : 0;
         CHECK(s.selected == expected);
@@ -165,7 +166,7 @@ TEST_CASE("lyap solves A X + X A^T + Q = 0", "[linalg][lyap]") {
         CHECK((A * X + X * A.transpose() + Q).norm() <= 100.0 * static_cast<double>(n) * kEps * scale);
         CHECK(sym_err(X) == 0.0);  // symmetrized because Q is symmetric
         // Controllability Gramian of a stable system is PSD (tolerance: rounding level).
-        CHECK(Eigen::SelfAdjointEigenSolver<MatrixXd>(X).eigenvalues().minCoeff() >= -1e3 * kEps * X.norm());
+        CHECK(dense::SelfAdjointEigenSolver<MatrixXd>(X).eigenvalues().minCoeff() >= -1e3 * kEps * X.norm());
         // Non-symmetric right-hand side.
         const MatrixXd F = randn(n, n, rng);
         const MatrixXd Y = lyap(A, F);
@@ -201,7 +202,7 @@ TEST_CASE("dlyap solves A X A^T - X + Q = 0", "[linalg][lyap]") {
     std::mt19937 rng(4242);
     for (Index n : {1, 6, 30}) {
         MatrixXd A = randn(n, n, rng);
-        const double rho = Eigen::EigenSolver<MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
+        const double rho = dense::EigenSolver<MatrixXd>(A, false).eigenvalues().cwiseAbs().maxCoeff();
         A *= 0.9 / rho;  // spectral radius 0.9
         const MatrixXd B = randn(n, 2, rng);
         const MatrixXd Q = B * B.transpose();
@@ -262,7 +263,7 @@ TEST_CASE("care: random MIMO system, residual at rounding level, cross-check wit
     CHECK(r.symmetry_error < 1e-8);  // U11^H U21 is Hermitian up to rounding times cond(U11)
     CHECK(r.min_abs_real_eig > 0.0);
     // X >= 0 since G, Q >= 0 (to rounding relative to ||X||).
-    CHECK(Eigen::SelfAdjointEigenSolver<MatrixXd>(r.X).eigenvalues().minCoeff() >= -1e-12 * r.X.norm());
+    CHECK(dense::SelfAdjointEigenSolver<MatrixXd>(r.X).eigenvalues().minCoeff() >= -1e-12 * r.X.norm());
 
     // Independent method: matrix sign function. Its accuracy is limited by the conditioning
     // of the Newton iteration (~cond(H) eps), so 1e-8 relative is a generous but meaningful bound.

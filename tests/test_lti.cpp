@@ -6,6 +6,7 @@
 #include <complex>
 #include <limits>
 
+#include "linalg/dense.hpp"
 #include "lti/gramians.hpp"
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
@@ -20,7 +21,7 @@ namespace {
 // Dense evaluation C (sI - A)^-1 B + D, independent of the library's frequency response.
 MatrixXcd eval_dense(const StateSpace& g, cd s) {
     const MatrixXcd M = s * MatrixXcd::Identity(g.nx(), g.nx()) - g.A.cast<cd>();
-    return g.C.cast<cd>() * M.fullPivLu().solve(g.B.cast<cd>()) + g.D.cast<cd>();
+    return g.C.cast<cd>() * dense::FullPivLU<MatrixXcd>(M).solve(g.B.cast<cd>()) + g.D.cast<cd>();
 }
 }  // namespace
 
@@ -174,7 +175,7 @@ TEST_CASE("gramians and Hankel singular values", "[lti][gramians]") {
     const StateSpace g2(A, B, C, MatrixXd::Zero(1, 1));
     const VectorXd h2 = hankel_singular_values(g2);
     const Gramians gg = gramians(g2);
-    Eigen::EigenSolver<MatrixXd> es(gg.P * gg.Q, false);
+    dense::EigenSolver<MatrixXd> es(gg.P * gg.Q, false);
     VectorXd ref = es.eigenvalues().real().cwiseMax(0.0).cwiseSqrt();
     std::sort(ref.data(), ref.data() + ref.size(), [](double a, double b) { return a > b; });
     REQUIRE(h2.size() == 3);

@@ -10,6 +10,7 @@
 #include "analysis/freqresp.hpp"
 #include "case_study.hpp"
 #include "design.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/dob.hpp"
 
@@ -30,7 +31,7 @@ StateSpace q_filter_two_copies(const StateSpace& G, const StateSpace& K) {
 std::complex<double> q_direct(const StateSpace& Q, double w) {
     using cd = std::complex<double>;
     const MatrixXcd M = cd(0.0, w) * MatrixXcd::Identity(Q.nx(), Q.nx()) - Q.A.cast<cd>();
-    return (Q.C.cast<cd>() * M.partialPivLu().solve(Q.B.cast<cd>()))(0, 0) + Q.D(0, 0);
+    return (Q.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(M).solve(Q.B.cast<cd>()))(0, 0) + Q.D(0, 0);
 }
 
 /// max over the grid of |Q1 − Q2| / |Q2|, both by q_direct.

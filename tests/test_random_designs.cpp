@@ -5,7 +5,7 @@
 // wrong result.
 //
 //   default suite: 60 designs, "[random]"; `make test-slow`: 1000 designs, "[.slow]".
-//   Integral action (issue 12): 20 designs in the default suite, 300 in the slow sweep, with the
+//   Integral action: 20 designs in the default suite, 300 in the slow sweep, with the
 //   textbook weight W1 = k (s + a)/s, SISO and 2x2, stable, open-loop unstable and integrating
 //   plants (poles at s = 0, double integrators); a few plants get a zero at s = 0 on purpose,
 //   which the tool must refuse naming the cancellation.

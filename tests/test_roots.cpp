@@ -13,6 +13,7 @@
 #include "analysis/freqresp.hpp"
 #include "io/result_json.hpp"
 #include "io/spec.hpp"
+#include "linalg/dense.hpp"
 #include "lti/transfer_function.hpp"
 #include "synthesis/ncf.hpp"
 
@@ -92,7 +93,7 @@ std::vector<cd> companion_eigenvalues(const Poly& c) {
     MatrixXd A = MatrixXd::Zero(n, n);
     for (Index j = 0; j < n; ++j) A(0, j) = -c[static_cast<std::size_t>(j + 1)] / c[0];
     for (Index i = 1; i < n; ++i) A(i, i - 1) = 1.0;
-    const Eigen::EigenSolver<MatrixXd> es(A, false);
+    const dense::EigenSolver<MatrixXd> es(A, false);
     std::vector<cd> r;
     for (Index i = 0; i < n; ++i) r.push_back(es.eigenvalues()[i]);
     return r;

@@ -9,6 +9,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "slicot_data.hpp"
 #include "synthesis/loop_shaping.hpp"
@@ -121,7 +122,7 @@ TEST_CASE("SB10ID's plant at FACTOR = 1.1 and just above 1: properties and conti
         check_properties(c.G, d);
         const MatrixXd &X = d.margin.X, &Z = d.margin.Z, &A = d.Gs.A, &B = d.Gs.B, &C = d.Gs.C, &D = d.Gs.D;
         const double g2 = d.gamma * d.gamma;
-        const MatrixXd F = -d.margin.S.llt().solve(D.transpose() * C + B.transpose() * X);
+        const MatrixXd F = -dense::LLT<MatrixXd>(d.margin.S).solve(D.transpose() * C + B.transpose() * X);
         const MatrixXd E = (1.0 - g2) * MatrixXd::Identity(A.rows(), A.rows()) + Z * X;
         const MatrixXcd Ec = E.cast<cd>(), Acp = (E * (A + B * F) + g2 * Z * C.transpose() * (C + D * F)).cast<cd>();
         const MatrixXcd Bcp = (g2 * Z * C.transpose()).cast<cd>(), Ccp = (B.transpose() * X).cast<cd>();
@@ -129,7 +130,7 @@ TEST_CASE("SB10ID's plant at FACTOR = 1.1 and just above 1: properties and conti
         for (double lw = -2.0; lw <= 3.0; lw += 0.05) {
             const double w = std::pow(10.0, lw);
             const cd s(0.0, w);
-            const MatrixXcd Kd = -D.transpose().cast<cd>() + Ccp * (s * Ec - Acp).partialPivLu().solve(Bcp);
+            const MatrixXcd Kd = -D.transpose().cast<cd>() + Ccp * dense::PartialPivLU<MatrixXcd>(s * Ec - Acp).solve(Bcp);
             const double allow = 1e-10 + (d.controller_info.removed_order > 0 ? w / d.controller_info.dropped_pole_bound : 0.0);
             worst = std::max(worst, (evalfr(d.K_inf, s) - Kd).norm() / Kd.norm() / allow);
         }

@@ -18,6 +18,7 @@
 
 #include "analysis/hinf_norm.hpp"
 #include "design.hpp"
+#include "linalg/dense.hpp"
 #include "lti/discretize.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/loop_shaping.hpp"
@@ -114,11 +115,11 @@ struct Bound {
 
 Bound printed_response_bound(const StateSpace& K, cd z) {
     const Index n = K.nx();
-    const MatrixXcd R = (z * MatrixXcd::Identity(n, n) - K.A.cast<cd>()).inverse();
+    const MatrixXcd R = dense::PartialPivLU<MatrixXcd>(z * MatrixXcd::Identity(n, n) - K.A.cast<cd>()).inverse();
     const MatrixXcd CR = K.C.cast<cd>() * R, RB = R * K.B.cast<cd>();
     Bound out;
     out.H = K.D.cast<cd>() + CR * K.B.cast<cd>();
-    const double rn = Eigen::JacobiSVD<MatrixXcd>(R).singularValues()(0);
+    const double rn = dense::JacobiSVD<MatrixXcd>(R).singularValues()(0);
     const double q = rn * static_cast<double>(n) * kPrinted;
     REQUIRE(q < 0.5);
     out.b.resize(K.ny(), K.nu());
@@ -133,7 +134,7 @@ Bound printed_response_bound(const StateSpace& K, cd z) {
 
 MatrixXcd response(const StateSpace& K, cd z) {
     return K.D.cast<cd>() +
-           K.C.cast<cd>() * (z * MatrixXcd::Identity(K.nx(), K.nx()) - K.A.cast<cd>()).partialPivLu().solve(K.B.cast<cd>());
+           K.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(z * MatrixXcd::Identity(K.nx(), K.nx()) - K.A.cast<cd>()).solve(K.B.cast<cd>());
 }
 
 /// max over 401 points theta in [0, pi] (z = e^{j theta}) of max_ij |H - H_printed| / bound.

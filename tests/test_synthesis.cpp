@@ -9,6 +9,7 @@
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
 #include "design.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
 #include "synthesis/dob.hpp"
@@ -29,7 +30,7 @@ double max_real_pole(const StateSpace& s) {
 
 /// Largest singular value on a dense log grid, refined by golden section around the best point.
 double grid_peak(const StateSpace& s, double lo, double hi, int n) {
-    auto sv = [&](double w) { return Eigen::JacobiSVD<MatrixXcd>(evalfr(s, cd(0.0, w))).singularValues()(0); };
+    auto sv = [&](double w) { return dense::JacobiSVD<MatrixXcd>(evalfr(s, cd(0.0, w))).singularValues()(0); };
     double best = 0.0, wb = 0.0;
     for (int i = 0; i <= n; ++i) {
         const double w = std::pow(10.0, lo + (hi - lo) * i / n);
@@ -87,7 +88,7 @@ TEST_CASE("normalized left coprime factors are co-inner and factor G", "[synthes
         const MatrixXcd M = evalfr(f.M, s), N = evalfr(f.N, s), G = evalfr(g, s);
         // M M* + N N* = I and M^-1 N = G; the factors are O(1): 1e-12 absolute
         CHECK(std::abs((M * M.adjoint() + N * N.adjoint())(0, 0) - 1.0) <= 1e-12);
-        CHECK(std::abs((M.inverse() * N)(0, 0) - G(0, 0)) <= 1e-12 * std::abs(G(0, 0)));
+        CHECK(std::abs((dense::PartialPivLU<MatrixXcd>(M).inverse() * N)(0, 0) - G(0, 0)) <= 1e-12 * std::abs(G(0, 0)));
     }
     CHECK(f.M.is_stable());
 }
@@ -99,7 +100,7 @@ TEST_CASE("McFarlane-Glover on a random MIMO plant with D != 0", "[synthesis]") 
     MatrixXd A(n, n), B(n, m), C(p, n), D(p, m);
     for (Index i = 0; i < n; ++i)
         for (Index j = 0; j < n; ++j) A(i, j) = nd(rng);
-    A -= (A.eigenvalues().real().maxCoeff() + 0.5) * MatrixXd::Identity(n, n);
+    A -= (dense::eigenvalues(A).real().maxCoeff() + 0.5) * MatrixXd::Identity(n, n);
     for (Index i = 0; i < B.size(); ++i) B.data()[i] = nd(rng);
     for (Index i = 0; i < C.size(); ++i) C.data()[i] = nd(rng);
     for (Index i = 0; i < D.size(); ++i) D.data()[i] = 0.3 * nd(rng);
