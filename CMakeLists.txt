@@ -87,6 +87,17 @@ add_executable(ledger ${CMAKE_SOURCE_DIR}/paper_repro/ledger_main.cpp)
 target_link_libraries(ledger PRIVATE dobshape_paper)
 target_compile_options(ledger PRIVATE ${DOBSHAPE_WARNINGS})
 
+# What make figures builds, as one target: built in one make invocation, so -j2 links the
+# generators side by side and the library's dependencies are checked once, not once per
+# generator (CMake's top-level Makefile builds the targets of one --target list one by one).
+add_custom_target(figure_programs)
+set(_figure_programs ledger)
+foreach(src ${DOBSHAPE_GENERATORS})
+  get_filename_component(name ${src} NAME_WE)
+  list(APPEND _figure_programs ${name})
+endforeach()
+add_dependencies(figure_programs ${_figure_programs})
+
 # --- tests: Catch2 2.13 through CTest ------------------------------------------------
 enable_testing()
 file(GLOB DOBSHAPE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)

@@ -35,7 +35,7 @@ FIG_PDF    := $(addprefix $(FIGDIR)/,$(addsuffix .pdf,$(FIG_NAMES)))
 # What each command builds (CMake targets): make figures and make check only the library, the
 # case study, the generators and the ledger; the tests, the benchmarks and the CLI are built by
 # the commands that use them (make unit, make bench). make build builds everything.
-FIGURE_TARGETS := $(GENERATORS) ledger
+FIGURE_TARGETS := figure_programs  # CMake: every generator and the ledger (one target, see CMakeLists.txt)
 UNIT_TARGETS   := dobshape_tests dobshape_cli
 BENCH_TARGETS  := dobshape_bench dobshape_cli
 
