@@ -87,12 +87,26 @@ add_executable(ledger ${CMAKE_SOURCE_DIR}/paper_repro/ledger_main.cpp)
 target_link_libraries(ledger PRIVATE dobshape_paper)
 target_compile_options(ledger PRIVATE ${DOBSHAPE_WARNINGS})
 
+# What make figures builds, as one target: built in one make invocation, so -j2 links the
+# generators side by side and the library's dependencies are checked once, not once per
+# generator (CMake's top-level Makefile builds the targets of one --target list one by one).
+add_custom_target(figure_programs)
+set(_figure_programs ledger)
+foreach(src ${DOBSHAPE_GENERATORS})
+  get_filename_component(name ${src} NAME_WE)
+  list(APPEND _figure_programs ${name})
+endforeach()
+add_dependencies(figure_programs ${_figure_programs})
+
 # --- tests: Catch2 2.13 through CTest ------------------------------------------------
 enable_testing()
 file(GLOB DOBSHAPE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(dobshape_tests ${DOBSHAPE_TEST_SOURCES})
 target_link_libraries(dobshape_tests PRIVATE dobshape_paper Catch2::Catch2)
 target_compile_options(dobshape_tests PRIVATE ${DOBSHAPE_WARNINGS})
+# Catch2's own main (the test runner, no test code) at -O1: 37 s of user time instead of 56 s
+# at -O3 (README "Build times"); the test units themselves stay at -O3.
+set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES COMPILE_OPTIONS "-O1")
 list(APPEND CMAKE_MODULE_PATH ${Catch2_DIR})
 include(Catch)
 catch_discover_tests(dobshape_tests)

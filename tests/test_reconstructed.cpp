@@ -12,6 +12,7 @@
 #include "case_study.hpp"
 #include "consistency.hpp"
 #include "core/error.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
 #include "synthesis/loop_shaping.hpp"
@@ -186,7 +187,7 @@ TEST_CASE("an integral-action design of the family: closed loop stable by two ro
     CHECK(max_re(output_sensitivity(cs.Gx, xc.design.K)) < 0.0);
     // the same controller at 40 kHz: every eigenvalue of the sampled-data loop inside the unit circle
     const SampledDataLoop loop(cs.Gx, discrete_controller(C).K);
-    const VectorXcd ev = loop.closed_loop().A.eigenvalues();
+    const VectorXcd ev = dense::eigenvalues(loop.closed_loop().A);
     for (Index i = 0; i < ev.size(); ++i) CHECK(std::abs(ev[i]) < 1.0);
     // why one copy: the expanded form (1 - K_DOB G) u_x + K_DOB y holds two copies of K_DOB; their
     // sum is unobservable, and with the integrator it is a closed-loop pole at s = 0

@@ -12,6 +12,7 @@
 #include "analysis/hinf_norm.hpp"
 #include "core/error.hpp"
 #include "design.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
 #include "synthesis/dob.hpp"
@@ -194,7 +195,7 @@ DesignScore score_design(const DobWeightParams& p, XWeight x, int box_n) {
         s.s_peak_db = 20.0 * std::log10(hs.norm);
         s.box_abscissa = box_abscissa_controller(C, box_n, 5);
         const SampledDataLoop loop(cs.Gx, discrete_controller(C).K);
-        const VectorXcd ev = loop.closed_loop().A.eigenvalues();
+        const VectorXcd ev = dense::eigenvalues(loop.closed_loop().A);
         double rho = 0.0;
         for (Index i = 0; i < ev.size(); ++i) rho = std::max(rho, std::abs(ev[i]));
         if (!(rho < 1.0)) {

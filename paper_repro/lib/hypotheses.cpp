@@ -13,6 +13,7 @@
 #include "case_study.hpp"
 #include "core/error.hpp"
 #include "design.hpp"
+#include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "robust/uncertainty.hpp"
 #include "synthesis/classical_dob.hpp"
@@ -174,7 +175,7 @@ CoefficientMatch q_coefficients_against_printed(const StateSpace& Qm) {
     const VectorXcd ea = q4.poles();
     for (Index i = 0; i < ea.size(); ++i) pa.push_back(ea(i));
     // den = det(sI - A); num = det(sI - A + BC) - det(sI - A) (D = 0)
-    Eigen::EigenSolver<MatrixXd> es(q4.A - q4.B * q4.C, false);
+    dense::EigenSolver<MatrixXd> es(q4.A - q4.B * q4.C, false);
     for (Index i = 0; i < es.eigenvalues().size(); ++i) pz.push_back(es.eigenvalues()(i));
     m.den4 = poly(pa);
     const Poly pzp = poly(pz);
