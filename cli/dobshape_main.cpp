@@ -4,6 +4,8 @@
 //   dobshape export SPEC.json --format c-header|json --out FILE
 //                                                    discrete Q-filter and controllers
 //   dobshape report SPEC.json --out DIR              result, data files, figures, Markdown
+//   dobshape robstab SPEC.json [--out FILE] [--figure DIR]
+//                                                    parametric robust stability (mu), JSON result
 //
 // Exit status (also in --help and README.md, "The design tool"):
 //   0  success
@@ -36,6 +38,7 @@
 #include "export/firmware.hpp"
 #include "io/design_report.hpp"
 #include "io/result_json.hpp"
+#include "io/robstab_io.hpp"
 #include "io/spec.hpp"
 #include "report/ledger.hpp"
 
@@ -101,6 +104,16 @@ constexpr const char* kSpecExample = R"({
   "sample_rate_hz": 1000
 })";
 
+/// A robstab spec that runs (tests/test_robstab.cpp runs it): examples/robstab_third_order.json.
+constexpr const char* kRobstabExample = R"({
+  "name": "third-order loop with three interval coefficients",
+  "parameters": [{"name": "a", "nominal": 3, "plusminus": 0.6},
+                 {"name": "b", "nominal": 4, "percent": 25},
+                 {"name": "g", "range": [4.5, 7.5]}],
+  "plant": {"tf": {"num": ["g"], "den": [1, "a", "b", 0]}},
+  "controller": {"tf": {"num": [-1], "den": [1]}}
+})";
+
 /// One field of the design result (`dobshape design`, the report's result.json).
 struct OutputField {
     const char* name;
@@ -145,6 +158,40 @@ std::string output_help() {
     std::string h = "Output (JSON, `design` on stdout or --out, `report` as result.json):\n";
     for (const OutputField& f : output_fields()) h += wrap(f.name, "  ") + wrap(f.meaning, "        ");
     return h;
+}
+
+/// The robstab spec format, printed from the table its parser uses (io::robstab_spec_fields()).
+std::string robstab_help() {
+    std::string h = "Robstab spec format (a JSON object; every field is checked and an unknown field is refused):\n";
+    const char* titles[][2] = {{"robstab", "top level"},
+                               {"parameter", "<parameter>"},
+                               {"parametric_system", "<parametric system>: an object with exactly one of"},
+                               {"ptf", "tf"},
+                               {"pss", "ss"},
+                               {"design", "design"}};
+    for (const auto& t : titles) {
+        h += std::string("  ") + t[1] + ":\n";
+        for (const io::SpecField& f : io::robstab_spec_fields()) {
+            if (std::string(f.object) != t[0]) continue;
+            const std::string def = std::string(f.default_value) == "required" ? "required" : std::string("default: ") + f.default_value;
+            std::string line = "    " + pad(f.name, 16) + pad(f.type, 32) + def;
+            while (line.back() == ' ') line.pop_back();
+            h += line + "\n" + wrap(f.meaning, "        ");
+        }
+    }
+    h += wrap("A <coefficient> is a number or an expression string of the parameter names with + - * ^ (integer powers "
+              "0..16), numbers, parentheses and division by parameter-free expressions: the plant is polynomial in the "
+              "parameters (affine, multi-affine, powers). Rational dependence (a parameter in a divisor or in den[0]) is "
+              "refused: give the reciprocal a parameter of its own. A <system> is as in the design spec (--help of design).",
+              "  ");
+    h += "\nExample (examples/robstab_third_order.json):\n" + std::string(kRobstabExample) + "\n\nOutput (JSON on stdout or --out; the summary also on stderr):\n";
+    for (const auto& [name, meaning] : io::robstab_output_fields()) h += wrap(name, "  ") + wrap(meaning, "        ");
+    h += wrap("Exact and heuristic: the LFT is exact (checked against direct substitution); margin.lower = 1/peak of the mu upper "
+              "bound is guaranteed at the grid frequencies (and checked by eigenvalues at vertices and random points); "
+              "margin.upper is a verified destabilizing combination; the lower bound is exact for two parameters one of which "
+              "enters once, a heuristic otherwise; the vertex search is a heuristic.",
+              "");
+    return h + "\n" + kExitStatusHelp;
 }
 
 std::string full_footer() {
@@ -282,10 +329,19 @@ int main(int argc, char** argv) {
     rep->add_option("--out", out, "output directory (created)")->required();
     rep->footer(footer);
 
+    std::string figure_dir;
+    CLI::App* rob = app.add_subcommand("robstab", "parametric robust stability: mu bounds over frequency for a plant with named "
+                                                  "uncertain real parameters and a controller (given or designed), the worst "
+                                                  "parameter combination verified by closed-loop eigenvalues, and the margin");
+    rob->add_option("spec", spec_path, "robstab spec (JSON)")->required();
+    rob->add_option("--out", out, "write the result to FILE instead of stdout");
+    rob->add_option("--figure", figure_dir, "write robstab_mu.dat, .gp and (gnuplot) .png into DIR (created)");
+    rob->footer(robstab_help());
+
     if (const char* sub = subcommand_word(argc, argv)) {
         const std::string s = sub;
-        if (s != "design" && s != "export" && s != "report")
-            return fail(2, "unknown subcommand '" + s + "'; expected design, export or report (run with --help)");
+        if (s != "design" && s != "export" && s != "report" && s != "robstab")
+            return fail(2, "unknown subcommand '" + s + "'; expected design, export, report or robstab (run with --help)");
     }
     try {
         app.parse(argc, argv);
@@ -297,6 +353,29 @@ int main(int argc, char** argv) {
     try {
         if (*rep) check_out_dir(out, spec_path);
         else if (!out.empty()) check_out_file(out, spec_path);
+        if (*rob) {
+            if (!figure_dir.empty()) {
+                std::error_code ec;
+                if (fs::exists(figure_dir, ec) && !fs::is_directory(figure_dir, ec))
+                    throw InvalidArgument("--figure '" + figure_dir + "' exists and is not a directory");
+                for (const std::string& name : io::robstab_figure_files())
+                    if (same_file((fs::path(figure_dir) / name).string(), spec_path))
+                        throw InvalidArgument("--figure '" + figure_dir + "' would overwrite the spec file '" + spec_path + "'");
+            }
+            const io::RobstabSpec rs = io::load_robstab_file(spec_path);
+            const RobstabResult r = for_spec(spec_path, [&] {
+                RobstabOptions ro;
+                ro.base_points = rs.grid_points;
+                return robstab(rs.plant, rs.controller, ro);
+            });
+            const std::string text = io::robstab_to_json(rs, r).dump(2) + "\n";
+            for (const std::string& line : io::robstab_report(rs, r)) std::cerr << "dobshape robstab: " << line << "\n";
+            if (!figure_dir.empty() && !io::write_robstab_figure(rs, r, figure_dir))
+                std::cerr << "dobshape robstab: gnuplot not found or failed: robstab_mu.png not drawn (data and script written)\n";
+            if (out.empty()) write_stdout(text);
+            else report::write_file_atomically(out, text);
+            return 0;
+        }
         const io::DesignSpec spec = io::load_spec_file(spec_path);
         if (*design) {
             const io::DesignRun run = for_spec(spec_path, [&] { return io::run_design(spec); });

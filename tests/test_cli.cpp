@@ -354,7 +354,7 @@ TEST_CASE("CLI: hostile command lines and paths", "[cli][hostile]") {
     SECTION("misspelt subcommand") {
         const RunResult r = run_cli("desing '" + spec + "'", "desing");
         CHECK(r.status == 2);
-        CHECK(r.err == "dobshape: unknown subcommand 'desing'; expected design, export or report (run with --help)\n");
+        CHECK(r.err == "dobshape: unknown subcommand 'desing'; expected design, export, report or robstab (run with --help)\n");
     }
     SECTION("spec is a folder, or does not exist") {
         RunResult r = run_cli("design '" + dir.path.string() + "'", "folder");
