@@ -18,7 +18,7 @@
 /// nominal) or range [lo, hi] (nominal = its midpoint). The plant is {"tf": {num, den}} or
 /// {"ss": {A, B, C, D}}; every coefficient or entry is a number or an expression string
 /// (robust/robstab.hpp: + − * ^, parentheses, numbers, parameter names, division by
-/// constants). The controller (u = K y, continuous) is a `<system>` of the design spec
+/// constants). The controller (u = K y, continuous) is a system object of the design spec
 /// (io/spec.hpp), or `design` runs the loop-shaping design of `dobshape design` on the
 /// nominal plant with those weights and takes its K.
 /// Cost: one design (if asked) and one robstab() analysis.

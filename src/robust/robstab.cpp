@@ -564,11 +564,15 @@ ParametricLft parametric_lft(const ParametricPlant& pp, unsigned seed) {
         for (std::size_t k = pp.num.size(); k < pp.den.size(); ++k) b.push_back({});
         for (const auto& e : pp.num) b.push_back(poly_scale(expr_poly(e, pp.params), 1.0 / d0));
         const std::size_t n = static_cast<std::size_t>(nx);
-        for (std::size_t j = 0; j < n; ++j) S[0][j] = poly_scale(a[j + 1], -1.0);
-        for (std::size_t i = 1; i < n; ++i) S[i][i - 1] = poly_const(1.0, np);
-        if (n > 0) S[0][n] = poly_const(1.0, np);
+        // observable canonical form: A = [−a | I; 0], B_j = b_{j+1} − b_0 a_{j+1}, C = e1ᵀ, D = b_0.
+        // (k ωn²/(s² + 2ζωn s + ωn²) then needs ωn three times and ζ once; the hand-made LFT of
+        // uncertainty.hpp needs ωn only twice because its state x2 = ẋ1/ωn depends on ωn, a
+        // change of coordinates that a reduction in a fixed state basis cannot make.)
+        for (std::size_t j = 0; j < n; ++j) S[j][0] = poly_scale(a[j + 1], -1.0);
+        for (std::size_t i = 1; i < n; ++i) S[i - 1][i] = poly_const(1.0, np);
+        if (n > 0) S[n][0] = poly_const(1.0, np);
         for (std::size_t j = 0; j < n; ++j)
-            S[n][j] = poly_add(b[j + 1], poly_mul(b[0], a[j + 1], "num[0] * den"), -1.0);
+            S[j][n] = poly_add(b[j + 1], poly_mul(b[0], a[j + 1], "num[0] * den"), -1.0);
         S[n][n] = b[0];
     } else {
         for (Index i = 0; i < nx + ny; ++i)

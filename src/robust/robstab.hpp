@@ -16,7 +16,7 @@
 ///    parameter of its own). Rational dependence (a parameter in a divisor, e.g. 1/m, or a
 ///    parameter in the leading denominator coefficient den[0] of a tf) is refused with an
 ///    InvalidArgument naming the expression: write it with a parameter of its own.
-///    A tf is realized in the controllable canonical form, with polynomial entries because
+///    A tf is realized in the observable canonical form, with polynomial entries because
 ///    den[0] is a constant.
 ///  - LFT. The system matrix S(δ) = [A B; C D](δ) (polynomial) is written as
 ///    S(δ) = N22 + N21 Δ (I − N11 Δ)⁻¹ N12, Δ = diag(δ_1 I_r1, …, δ_N I_rN): each monomial
