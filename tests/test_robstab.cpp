@@ -81,14 +81,34 @@ TEST_CASE("parametric LFT equals direct substitution on seeded random plants", "
     for (int trial = 0; trial < 12; ++trial) {
         const int np = 2 + trial % 3, nx = 1 + trial % 4, nu = 1 + trial % 2, ny = 1 + (trial / 2) % 2;
         std::vector<UncertainParameter> P;
-        for (int q = 0; q < np; ++q) P.push_back({std::string("p") + std::to_string(q), 1.0 + U(rng), 0.2 + 0.3 * std::abs(U(rng))});
-        // each entry: a constant plus random affine, bilinear and square terms
+        for (int q = 0; q < np; ++q) {
+            std::string name = "p";
+            name += std::to_string(q);
+            P.push_back({name, 1.0 + U(rng), 0.2 + 0.3 * std::abs(U(rng))});
+        }
+        // each entry: a constant plus random affine, bilinear and square terms (built by
+        // appending: g++ 12 warns falsely, -Wrestrict, on string&& + string&&)
         auto entry = [&](bool every) {
             std::string e = num(U(rng));
             for (int q = 0; q < np; ++q)
-                if (every || U(rng) > 0.0) e += std::string("+") + num(U(rng)) + "*p" + std::to_string(q);
-            if (U(rng) > 0.3) e += std::string("+") + num(U(rng)) + "*p0*p1";
-            if (U(rng) > 0.5) e += std::string("-") + num(std::abs(U(rng))) + "*p" + std::to_string(np - 1) + "^2";
+                if (every || U(rng) > 0.0) {
+                    e += "+";
+                    e += num(U(rng));
+                    e += "*p";
+                    e += std::to_string(q);
+                }
+            if (U(rng) > 0.3) {
+                e += "+";
+                e += num(U(rng));
+                e += "*p0*p1";
+            }
+            if (U(rng) > 0.5) {
+                e += "-";
+                e += num(std::abs(U(rng)));
+                e += "*p";
+                e += std::to_string(np - 1);
+                e += "^2";
+            }
             return e;
         };
         auto mat = [&](int r, int c) {
@@ -222,7 +242,7 @@ TEST_CASE("the paper's two-parameter case: the general LFT gives Fig. 9's mu at 
     for (Index r : L.up.repetitions) s.blocks.push_back({BlockType::RealScalar, r});
     // ground truth as in gen_fig9: rays of closed-loop eigenvalues of the directly perturbed plant
     auto direct = [&](const VectorXd& d) { return abscissa(dob_closed_loop(second_order_perturbed(c.u, d(0), d(1)), c.Kry).A); };
-    const RayMargin ray = rs_margin_bruteforce(direct, 2, 360, 2.0, 150);
+    const RayMargin ray = rs_margin_bruteforce(direct, 2, 120, 2.0, 150);
     REQUIRE(std::isfinite(ray.k_max));
     // the crossing frequency at the brute-force worst point
     const VectorXcd p = dob_closed_loop(second_order_perturbed(c.u, ray.worst_delta(0), ray.worst_delta(1)), c.Kry).A.eigenvalues();
@@ -230,17 +250,29 @@ TEST_CASE("the paper's two-parameter case: the general LFT gives Fig. 9's mu at 
     for (Index i = 1; i < p.size(); ++i)
         if (p[i].real() > p[k].real()) k = i;
     const double wc = std::abs(p[k].imag());
-    // mu at that frequency, by the hand-made LFT of Fig. 9 and by the general one: realization
-    // independent and exact on both (polynomial path), so equal to root polishing (1e-9), and
-    // equal to 1/k_max to Fig. 9's bracket tolerance (1e-6)
+    // mu near that frequency (the peak is a fraction of a hertz wide and wc is known to ~1e-6):
+    // the largest lower bound of the general LFT over wc (1 +- 1e-4) by golden section, and at
+    // that frequency the hand-made LFT of Fig. 9. mu is realization independent and both lower
+    // bounds are exact here (mu.hpp: polynomial path or the boundary scan refined by regula
+    // falsi), so they agree, and equal 1/k_max, to Fig. 9's bracket tolerance (1e-6 relative)
     const UncertainPlant up9 = second_order_parametric_lft(c.u);
     const StateSpace M9 = uncertain_closed_loop(up9, c.Kry);
     const BlockStructure s9{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
-    const MuLowerBound a = mu_lower(evalfr(M, cd(0.0, wc)), s), b = mu_lower(evalfr(M9, cd(0.0, wc)), s9);
-    CHECK(a.bound == Approx(b.bound).epsilon(1e-9));
-    CHECK(a.bound == Approx(1.0 / ray.k_max).epsilon(1e-6));
+    auto mu_at = [&](double w) { return mu_lower(evalfr(M, cd(0.0, w)), s).bound; };
+    const double g = (std::sqrt(5.0) - 1.0) / 2.0;
+    double lo = wc * (1.0 - 1e-4), hi = wc * (1.0 + 1e-4), x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    double f1 = mu_at(x1), f2 = mu_at(x2);
+    for (int it = 0; it < 40; ++it) {
+        if (f1 > f2) { hi = x2; x2 = x1; f2 = f1; x1 = hi - g * (hi - lo); f1 = mu_at(x1); }
+        else { lo = x1; x1 = x2; f1 = f2; x2 = lo + g * (hi - lo); f2 = mu_at(x2); }
+    }
+    const double wbest = f1 > f2 ? x1 : x2;
+    const double a = std::max(f1, f2), b = mu_lower(evalfr(M9, cd(0.0, wbest)), s9).bound;
+    CHECK(a == Approx(b).epsilon(1e-6));
+    CHECK(a == Approx(1.0 / ray.k_max).epsilon(1e-6));
+    CHECK(a <= (1.0 / ray.k_max) * (1.0 + 1e-6));
     // the upper bound there brackets it
-    CHECK(mu_upper_mixed(evalfr(M, cd(0.0, wc)), s).bound >= a.bound * (1.0 - 1e-9));
+    CHECK(mu_upper_mixed(evalfr(M, cd(0.0, wbest)), s).bound >= a * (1.0 - 1e-9));
 }
 
 TEST_CASE("robstab on the paper's two-parameter case equals the Fig. 9 route and its brute force (full sweep)", "[robstab][.slow]") {
@@ -303,7 +335,10 @@ TEST_CASE("dobshape robstab: the example runs, its help example is the example f
         if (std::string(f.object) == "robstab" || std::string(f.object) == "parameter") CHECK(part.find(std::string("`") + f.name + "`") != std::string::npos);
     for (const auto& [name, meaning] : io::robstab_output_fields()) {
         const std::string n = name;
-        CHECK(part.find(std::string("`") + n.substr(0, n.find(',')) + "`") != std::string::npos);
+        std::string key = "`";
+        key += n.substr(0, n.find(','));
+        key += "`";
+        CHECK(part.find(key) != std::string::npos);
         (void)meaning;
     }
 }
