@@ -188,8 +188,8 @@ std::string robstab_help() {
     for (const auto& [name, meaning] : io::robstab_output_fields()) h += wrap(name, "  ") + wrap(meaning, "        ");
     h += wrap("Exact and heuristic: the LFT is exact (checked against direct substitution); margin.lower = 1/peak of the mu upper "
               "bound is guaranteed at the grid frequencies (and checked by eigenvalues at vertices and random points); "
-              "margin.upper is a verified destabilizing combination; the lower bound is exact for two parameters one of which "
-              "enters once, a heuristic otherwise; the vertex search is a heuristic.",
+              "margin.upper is a verified destabilizing combination; the lower bound is exact for one parameter, or two of "
+              "which one enters once, a heuristic otherwise; the vertex search is a heuristic.",
               "");
     return h + "\n" + kExitStatusHelp;
 }

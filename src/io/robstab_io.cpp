@@ -341,7 +341,7 @@ std::vector<std::string> robstab_report(const RobstabSpec& spec, const RobstabRe
                     (r.worst.critical_pole.imag() >= 0 ? " + " : " - ") + g4(std::abs(r.worst.critical_pole.imag())) + "j.");
     }
     s.push_back(std::string("The lower bound is ") +
-                (r.lower_exact ? "exact for this structure (two parameters, one entering once)."
+                (r.lower_exact ? "exact for this structure (one parameter, or two with one entering once)."
                                : "a heuristic for this structure (a verified destabilizing combination, not necessarily the worst one)."));
     if (std::isfinite(r.vertex.k_min))
         s.push_back("Vertex search (heuristic): along " + std::to_string(r.vertex.rays) + " rays to the " +

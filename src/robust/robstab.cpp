@@ -732,7 +732,8 @@ RobstabResult robstab(const ParametricPlant& pp, const StateSpace& K, const Robs
     if (!(abscissa_of(r.M.A) < 0.0))
         throw NumericalFailure("the LFT's nominal closed loop is not stable although the direct one is");
     for (Index rep : r.lft.up.repetitions) r.structure.blocks.push_back({BlockType::RealScalar, rep});
-    r.lower_exact = np == 2 && (r.lft.up.repetitions[0] == 1 || r.lft.up.repetitions[1] == 1);
+    // exact lower bound (mu.hpp): one real block (real eigenvalues), or two with one of size 1
+    r.lower_exact = np == 1 || (np == 2 && (r.lft.up.repetitions[0] == 1 || r.lft.up.repetitions[1] == 1));
 
     // the grid: two decades below the slowest to one above the fastest closed-loop pole
     const VectorXcd poles = r.M.A.eigenvalues();

@@ -47,8 +47,8 @@
 ///    bound's Δ at the peak frequency is a real parameter combination with ‖δ‖∞ = 1/peak;
 ///    it is put into the directly evaluated plant, and the closed loop must have a pole at
 ///    j ω_peak (relative distance ≤ 1e-6) and none right of it, else the analysis is refused.
-///    With two real parameters, one entering once, the lower bound is exact (mu.hpp); with
-///    more it is a heuristic (a valid, verified bound, not necessarily μ).
+///    With one real parameter, or two with one entering once, the lower bound is exact
+///    (mu.hpp); with more it is a heuristic (a valid, verified bound, not necessarily μ).
 ///  - Vertex search (heuristic, labelled so in the output): along the rays from δ = 0 to
 ///    every vertex of the box (at most 256, else seeded random ones) the first loss of
 ///    stability is located by a scan and bisection of closed-loop eigenvalues. Every point it
@@ -63,8 +63,10 @@
 /// // r.margin_lower, r.margin_upper, r.worst_parameters, r.sweep
 /// \endcode
 /// Cost: the LFT O(m³) in the number m of chain channels; the sweep as mu_sweep() on a
-/// (Σ r_i)-square M (a few hundred ms for three parameters); the checks about 2000
-/// closed-loop eigenvalue problems. Sources: Zhou, Doyle, Glover, *Robust and Optimal
+/// (Σ r_i)-square M, dominated by the mixed upper bound: about 1 s in all for the
+/// third-order example (three parameters entering once), but ~100 ms per frequency where a
+/// parameter is repeated (the paper's plant, ωn three times: ~40 s for the MEMS example of
+/// three parameters); the checks about 2000 closed-loop eigenvalue problems. Sources: Zhou, Doyle, Glover, *Robust and Optimal
 /// Control* (1996) ch. 10 (LFT of parametric uncertainty); Skogestad–Postlethwaite (2005)
 /// §7.7 and §8.11; MATLAB Robust Control Toolbox `robstab` (the report's wording).
 #include <memory>
@@ -197,7 +199,7 @@ struct RobstabResult {
     int sample_points = 0;        ///< points of the guaranteed-margin check (all stable)
     double sample_scale = 0.0;    ///< their box scale
     double sample_max_abscissa = 0.0;  ///< largest closed-loop real part among them [rad/s]
-    bool lower_exact = false;     ///< the lower bound is exact for this structure (two parameters, one of size 1)
+    bool lower_exact = false;     ///< the lower bound is exact for this structure (one parameter, or two with one of size 1)
 };
 
 /// The analysis of the file comment for the plant and the controller K (y → u, u = K y).
