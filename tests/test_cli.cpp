@@ -513,6 +513,7 @@ TEST_CASE("CLI: the integral-action examples (examples/*.json): design, export, 
     for (const auto& entry : std::filesystem::directory_iterator(kSrc + "/examples")) {
         if (entry.path().extension() != ".json") continue;
         const std::string spec = entry.path().string(), name = entry.path().stem().string();
+        if (name.rfind("robstab_", 0) == 0) continue;  // robstab specs, not design specs (tests/test_robstab.cpp)
         INFO(name);
         const io::DesignSpec ps = io::load_spec_file(spec);
         if (ps.is_discrete()) continue;  // the discrete example has its own test (test_cli_discrete.cpp)
