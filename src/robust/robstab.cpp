@@ -565,7 +565,7 @@ ParametricLft parametric_lft(const ParametricPlant& pp, unsigned seed) {
         for (const auto& e : pp.num) b.push_back(poly_scale(expr_poly(e, pp.params), 1.0 / d0));
         const std::size_t n = static_cast<std::size_t>(nx);
         // observable canonical form: A = [−a | I; 0], B_j = b_{j+1} − b_0 a_{j+1}, C = e1ᵀ, D = b_0.
-        // (k ωn²/(s² + 2ζωn s + ωn²) then needs ωn three times and ζ once; the hand-made LFT of
+        // (k ωn²/(s² + 2ζωn s + ωn²), k fixed, then needs ωn three times and ζ once; the hand-made LFT of
         // uncertainty.hpp needs ωn only twice because its state x2 = ẋ1/ωn depends on ωn, a
         // change of coordinates that a reduction in a fixed state basis cannot make.)
         for (std::size_t j = 0; j < n; ++j) S[j][0] = poly_scale(a[j + 1], -1.0);

@@ -65,8 +65,8 @@
 /// Cost: the LFT O(m³) in the number m of chain channels; the sweep as mu_sweep() on a
 /// (Σ r_i)-square M, dominated by the mixed upper bound: about 1 s in all for the
 /// third-order example (three parameters entering once), but ~100 ms per frequency where a
-/// parameter is repeated (the paper's plant, ωn three times: ~40 s for the MEMS example of
-/// three parameters); the checks about 2000 closed-loop eigenvalue problems. Sources: Zhou, Doyle, Glover, *Robust and Optimal
+/// parameter is repeated (the paper's plant repeats ωn three times, four with the gain k a
+/// parameter too: over a minute for the MEMS example of three parameters); the checks about 2000 closed-loop eigenvalue problems. Sources: Zhou, Doyle, Glover, *Robust and Optimal
 /// Control* (1996) ch. 10 (LFT of parametric uncertainty); Skogestad–Postlethwaite (2005)
 /// §7.7 and §8.11; MATLAB Robust Control Toolbox `robstab` (the report's wording).
 #include <memory>
