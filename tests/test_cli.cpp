@@ -354,7 +354,7 @@ TEST_CASE("CLI: hostile command lines and paths", "[cli][hostile]") {
     SECTION("misspelt subcommand") {
         const RunResult r = run_cli("desing '" + spec + "'", "desing");
         CHECK(r.status == 2);
-        CHECK(r.err == "dobshape: unknown subcommand 'desing'; expected design, export or report (run with --help)\n");
+        CHECK(r.err == "dobshape: unknown subcommand 'desing'; expected design, export, report or robstab (run with --help)\n");
     }
     SECTION("spec is a folder, or does not exist") {
         RunResult r = run_cli("design '" + dir.path.string() + "'", "folder");
@@ -513,6 +513,7 @@ TEST_CASE("CLI: the integral-action examples (examples/*.json): design, export, 
     for (const auto& entry : std::filesystem::directory_iterator(kSrc + "/examples")) {
         if (entry.path().extension() != ".json") continue;
         const std::string spec = entry.path().string(), name = entry.path().stem().string();
+        if (name.rfind("robstab_", 0) == 0) continue;  // robstab specs, not design specs (tests/test_robstab.cpp)
         INFO(name);
         const io::DesignSpec ps = io::load_spec_file(spec);
         if (ps.is_discrete()) continue;  // the discrete example has its own test (test_cli_discrete.cpp)
