@@ -2,8 +2,8 @@
 //
 // Sec. 4 pins the disturbance only by its peak (50 nm over 10 s) and by the no-DOB error
 // (13 nm); its spectrum shape and its realization are our assumptions (sim/disturbance.hpp:
-// Butterworth low-pass of order 1 or 2 of seeded white noise). Here every combination of
-// several seeds and both filter orders is recalibrated on its own to the 13 nm no-DOB error
+// Butterworth low-pass of order 2 of seeded white noise). Here every combination of
+// several seeds and the filter orders 1 to 4 is recalibrated on its own to the 13 nm no-DOB error
 // (hypotheses::calibrate_corner_for), and the DOB errors are computed on it: reading (a),
 // reading (b) and the printed Eq. (15) Q in the classical DOB, under the Fig. 7 conditions
 // otherwise (40 kHz, residualize + Tustin, the same steady-state window).
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
         // the calibration stops when the no-DOB error is within rel_tol of 13 nm
         const double rel_tol = 1e-6;
         std::vector<Row> rows;
-        for (int order : {1, 2})
+        for (int order : {1, 2, 3, 4})
             for (int is = 0; is < n_seeds; ++is) {
                 Row r;
                 r.seed = kDisturbanceSeed + static_cast<std::uint64_t>(is);
@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
 
         const std::string conds = std::to_string(rows.size()) + " disturbances (seeds " + std::to_string(kDisturbanceSeed) + ".." +
                                   std::to_string(kDisturbanceSeed + static_cast<std::uint64_t>(n_seeds) - 1) +
-                                  " x Butterworth order 1 and 2, 50 nm peak over 10 s), each with its corner recalibrated so that the "
+                                  " x Butterworth order 1 to 4, 50 nm peak over 10 s), each with its corner recalibrated so that the "
                                   "no-DOB error is 13 nm (corners " + f(c_lo, 3) + ".." + f(c_hi, 3) + " Hz); window t >= " +
                                   f(t_ss, 4) + " s, 40 kHz, residualize + Tustin";
         const std::string hyp = "hypothesis: a plausible disturbance (another seed or spectrum order, same 13 nm without DOB) brings "

@@ -191,9 +191,32 @@ TEST_CASE("the disturbance generator is reproducible from its seed and scaled to
     spec.seed = 43;
     LowFrequencyDisturbance c(spec);
     CHECK(c.generate() != da);
-    spec.order = 3;
+    spec.order = 9;
+    CHECK_THROWS_AS(LowFrequencyDisturbance(spec), InvalidArgument);
+    spec.order = 0;
     CHECK_THROWS_AS(LowFrequencyDisturbance(spec), InvalidArgument);
     spec.order = 1;
     spec.corner_hz = 30000.0;  // above Nyquist of 40 kHz
     CHECK_THROWS_AS(LowFrequencyDisturbance(spec), InvalidArgument);
+}
+
+TEST_CASE("disturbance low-pass of order 1..8: the Butterworth magnitude |F|^2 = 1/(1 + (w/wc)^(2n))", "[time]") {
+    DisturbanceSpec spec;
+    spec.corner_hz = 20.0;
+    spec.duration_s = 0.01;  // the filter is what is tested, not the stream
+    for (int n = 1; n <= 8; ++n) {
+        spec.order = n;
+        const LowFrequencyDisturbance d(spec);
+        const StateSpace& F = d.filter();
+        CHECK(F.nx() == n);
+        const double wc = 2.0 * M_PI * spec.corner_hz;
+        const std::vector<double> w = {0.0, 0.5 * wc, wc, 2.0 * wc};
+        const auto R = freqresp(F, w);
+        for (std::size_t i = 0; i < w.size(); ++i) {
+            const double ref = 1.0 / std::sqrt(1.0 + std::pow(w[i] / wc, 2 * n));
+            // ZOH at 40 kHz against the continuous closed form: a relative error of order
+            // (w Ts)^2 ~ 1e-5 at 2 wc; 1e-4 leaves a factor 10
+            CHECK(std::abs(std::abs(R[i](0, 0)) - ref) <= 1e-4 * ref);
+        }
+    }
 }

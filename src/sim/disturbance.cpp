@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "lti/discretize.hpp"
+#include "lti/interconnect.hpp"
 
 namespace dobshape {
 
@@ -16,12 +17,28 @@ StateSpace butterworth(int order, double wc) {
         return StateSpace((MatrixXd(1, 1) << -wc).finished(), (MatrixXd(1, 1) << wc).finished(),
                           (MatrixXd(1, 1) << 1.0).finished(), MatrixXd::Zero(1, 1));
     }
-    // wc² / (s² + √2 wc s + wc²), states [x; x'/wc] (scaled to keep entries ~ wc)
-    MatrixXd A(2, 2), B(2, 1), C(1, 2);
-    A << 0.0, wc, -wc, -std::sqrt(2.0) * wc;
-    B << 0.0, wc;
-    C << 1.0, 0.0;
-    return StateSpace(A, B, C, MatrixXd::Zero(1, 1));
+    if (order == 2) {
+        // wc² / (s² + √2 wc s + wc²), states [x; x'/wc] (scaled to keep entries ~ wc)
+        MatrixXd A(2, 2), B(2, 1), C(1, 2);
+        A << 0.0, wc, -wc, -std::sqrt(2.0) * wc;
+        B << 0.0, wc;
+        C << 1.0, 0.0;
+        return StateSpace(A, B, C, MatrixXd::Zero(1, 1));
+    }
+    // order 3..8: the poles wc e^{jθ} on the Butterworth circle as a cascade of sections
+    // wc² / (s² + 2 ζ_k wc s + wc²), ζ_k = sin((2k − 1) π / (2 n)), k = 1..⌊n/2⌋, and for odd n
+    // one first-order section wc / (s + wc); every section has unit DC gain
+    const auto section = [wc](double zeta) {
+        MatrixXd A(2, 2), B(2, 1), C(1, 2);
+        A << 0.0, wc, -wc, -2.0 * zeta * wc;
+        B << 0.0, wc;
+        C << 1.0, 0.0;
+        return StateSpace(A, B, C, MatrixXd::Zero(1, 1));
+    };
+    const int n = order;
+    StateSpace F = n % 2 == 1 ? butterworth(1, wc) : section(std::sin(M_PI / (2.0 * n)));
+    for (int k = n % 2 == 1 ? 1 : 2; k <= n / 2; ++k) F = series(F, section(std::sin((2.0 * k - 1.0) * M_PI / (2.0 * n))));
+    return F;
 }
 
 }  // namespace
@@ -31,7 +48,7 @@ LowFrequencyDisturbance::LowFrequencyDisturbance(const DisturbanceSpec& spec) : 
     if (!positive_finite(spec.duration_s)) throw InvalidArgument("LowFrequencyDisturbance: duration_s must be finite and > 0");
     if (!positive_finite(spec.sample_time)) throw InvalidArgument("LowFrequencyDisturbance: sample_time must be finite and > 0");
     if (!positive_finite(spec.max_abs)) throw InvalidArgument("LowFrequencyDisturbance: max_abs must be finite and > 0");
-    if (spec.order != 1 && spec.order != 2) throw InvalidArgument("LowFrequencyDisturbance: order must be 1 or 2");
+    if (spec.order < 1 || spec.order > 8) throw InvalidArgument("LowFrequencyDisturbance: order must be 1..8");
     if (spec.corner_hz >= 0.5 / spec.sample_time)
         throw InvalidArgument("LowFrequencyDisturbance: the corner must be below the Nyquist frequency");
     n_ = static_cast<Index>(std::llround(spec.duration_s / spec.sample_time));

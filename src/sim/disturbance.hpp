@@ -7,7 +7,7 @@
 /// the one unknown explicit:
 ///
 ///   d_k = s · (F w)_k,  w_k ~ N(0, 1) i.i.d. (held over each sample),
-///   F(s) = Butterworth low-pass of order 1 or 2 with corner ω_c = 2π f_c, discretized by ZOH,
+///   F(s) = Butterworth low-pass of order 1..8 (default 2) with corner ω_c = 2π f_c, discretized by ZOH,
 ///   s chosen so that max_k |d_k| over the horizon equals max_abs exactly (50 nm),
 ///
 /// starting from rest (d_0 = 0). The corner f_c is a parameter: callers sweep it and say
@@ -34,7 +34,7 @@ namespace dobshape {
 
 struct DisturbanceSpec {
     double corner_hz = 1.0;           ///< corner frequency f_c of the low-pass [Hz]
-    int order = 2;                    ///< Butterworth order: 1 or 2
+    int order = 2;                    ///< Butterworth order: 1..8
     double max_abs = 50e-9;           ///< max |d| over the horizon [m] (Sec. 4: 50 nm)
     double duration_s = 10.0;         ///< horizon [s] (Sec. 4: 10 s)
     double sample_time = 1.0 / 40000; ///< [s] (Sec. 4: 40 kHz)
@@ -44,13 +44,15 @@ struct DisturbanceSpec {
 class LowFrequencyDisturbance {
 public:
     /// \throws InvalidArgument for a non-positive or non-finite corner, duration, sample time
-    ///         or peak, an order other than 1 or 2, a corner at or above Nyquist, or fewer than
+    ///         or peak, an order outside 1..8, a corner at or above Nyquist, or fewer than
     ///         2 samples; NumericalFailure if the filtered noise is identically zero.
     explicit LowFrequencyDisturbance(const DisturbanceSpec& spec);
 
     /// Number of samples in the horizon: round(duration / Ts) (sample k at t = k Ts).
     Index samples() const { return n_; }
     const DisturbanceSpec& spec() const { return spec_; }
+    /// The low-pass F after ZOH discretization (unit DC gain), for inspection.
+    const StateSpace& filter() const { return filter_; }
     /// The factor s applied to the unit-noise filter output.
     double scale() const { return scale_; }
     /// Restart the stream from the seed.
