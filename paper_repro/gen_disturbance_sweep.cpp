@@ -72,9 +72,7 @@ int main(int argc, char** argv) {
                 r.seed = kDisturbanceSeed + static_cast<std::uint64_t>(is);
                 r.order = order;
                 r.corner_hz = hy::calibrate_corner_for(kNoDobClaim, r.seed, order, t_ss, rel_tol, 0.5, 200.0, 6);
-                DisturbanceSpec spec = disturbance_spec(r.corner_hz, r.seed);
-                spec.order = order;
-                LowFrequencyDisturbance gen(spec);
+                LowFrequencyDisturbance gen(disturbance_spec(r.corner_hz, r.seed, order));
                 const std::vector<double> d = gen.generate();
                 Scenario sc;
                 sc.disturbance = &d;

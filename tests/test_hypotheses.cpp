@@ -107,5 +107,5 @@ TEST_CASE("calibrate_corner_for agrees with the bisection of calibrate_corner", 
     // two root finders of the same function: the bisection stops at 1e-9 relative in f, the
     // regula falsi at 1e-9 relative in the error; the slope d log e / d log f is O(1): 1e-7
     CHECK(fc == Approx(fig7_setup().corner_hz).epsilon(1e-7));
-    CHECK(hy::nodob_error(fc, kDisturbanceSeed, 2, t_ss) == Approx(kNoDobClaim).epsilon(1e-8));
+    CHECK(nodob_error_for_corner(fc, t_ss, kDisturbanceSeed, 2) == Approx(kNoDobClaim).epsilon(1e-8));
 }

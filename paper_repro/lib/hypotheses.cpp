@@ -192,21 +192,9 @@ CoefficientMatch q_coefficients_against_printed(const StateSpace& Qm) {
     return m;
 }
 
-double nodob_error(double corner_hz, std::uint64_t seed, int order, double t_from) {
-    static const SampledDataLoop loop = sampled_loop(LoopCase::NoDob);
-    DisturbanceSpec spec = disturbance_spec(corner_hz, seed);
-    spec.order = order;
-    LowFrequencyDisturbance gen(spec);
-    const std::vector<double> d = gen.generate();
-    Scenario s;
-    s.disturbance = &d;
-    s.steps = gen.samples();
-    return max_tracking_error(simulate_case(loop, s), t_from);
-}
-
 double calibrate_corner_for(double target, std::uint64_t seed, int order, double t_from, double rel_tol, double f_lo,
                             double f_hi, int n_scan) {
-    auto fn = [&](double logf) { return nodob_error(std::exp(logf), seed, order, t_from) - target; };
+    auto fn = [&](double logf) { return nodob_error_for_corner(std::exp(logf), t_from, seed, order) - target; };
     double a = std::log(f_lo), fa = fn(a);
     for (int i = 1; i <= n_scan; ++i) {
         double b = std::log(f_lo) + (std::log(f_hi) - std::log(f_lo)) * i / n_scan;

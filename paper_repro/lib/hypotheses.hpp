@@ -104,10 +104,7 @@ struct CoefficientMatch {
 /// \throws InvalidArgument unless SISO.
 CoefficientMatch q_coefficients_against_printed(const StateSpace& Q_minimal);
 
-/// The no-DOB error [m] on the Sec. 4 disturbance with this corner, seed and filter order.
-double nodob_error(double corner_hz, std::uint64_t seed, int order, double t_from);
-
-/// Corner [Hz] for which nodob_error() equals target, for the given seed and order: a
+/// Corner [Hz] for which nodob_error_for_corner() (time_study.hpp) equals target, for the given seed and order: a
 /// log-spaced scan of [f_lo, f_hi] (n_scan intervals), then the Illinois variant of regula
 /// falsi in log f on the first bracketing interval until |e − target| ≤ rel_tol · target.
 /// \throws NumericalFailure when no interval brackets the target or the iteration stalls.

@@ -128,19 +128,20 @@ double settling_time(const std::vector<LoopCase>& cases, double band, double hor
     return t_settle;
 }
 
-DisturbanceSpec disturbance_spec(double corner_hz, std::uint64_t seed) {
+DisturbanceSpec disturbance_spec(double corner_hz, std::uint64_t seed, int order) {
     DisturbanceSpec spec;
     spec.corner_hz = corner_hz;
     spec.seed = seed;
+    spec.order = order;
     spec.sample_time = sample_time();
     spec.max_abs = 50e-9;    // Sec. 4: "a maximum of 50nm"
     spec.duration_s = 10.0;  // Sec. 4: "during 10 seconds"
     return spec;
 }
 
-double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t seed) {
+double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t seed, int order) {
     static const SampledDataLoop loop = sampled_loop(LoopCase::NoDob);
-    LowFrequencyDisturbance gen(disturbance_spec(corner_hz, seed));
+    LowFrequencyDisturbance gen(disturbance_spec(corner_hz, seed, order));
     const std::vector<double> d = gen.generate();
     Scenario s;
     s.disturbance = &d;

@@ -96,11 +96,12 @@ inline constexpr double kSteadyBand = 0.1e-9;
 /// value; written into the data files).
 inline constexpr std::uint64_t kDisturbanceSeed = 20090706;
 
-/// The disturbance spec of Sec. 4 (50 nm peak over 10 s at 40 kHz) with the given corner.
-DisturbanceSpec disturbance_spec(double corner_hz, std::uint64_t seed = kDisturbanceSeed);
+/// The disturbance spec of Sec. 4 (50 nm peak over 10 s at 40 kHz) with the given corner, seed
+/// and Butterworth order of its spectrum (2 for Fig. 6/7).
+DisturbanceSpec disturbance_spec(double corner_hz, std::uint64_t seed = kDisturbanceSeed, int order = 2);
 
-/// The no-DOB steady-state error [m] on the disturbance with this corner.
-double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t seed = kDisturbanceSeed);
+/// The no-DOB steady-state error [m] on the disturbance with this corner, seed and order.
+double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t seed = kDisturbanceSeed, int order = 2);
 
 /// Calibration of the one unknown: the corner f_c [Hz] for which the no-DOB steady-state error
 /// equals `target` (13 nm, Sec. 4), by a log-spaced scan of [f_lo, f_hi] and bisection in log f
