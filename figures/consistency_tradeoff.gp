@@ -9,7 +9,7 @@ set xrange [20:1000]
 set yrange [0.5:40]
 set xlabel "Q-filter -3 dB cut-off [Hz]"
 set ylabel "Fig. 7 tracking error with the DOB [nm]"
-set key top left box opaque
+set key bottom right box opaque
 set arrow from 50, graph 0 to 50, graph 1 nohead dt 2 lc rgb "#888888"
 plot dat('consistency_designs.dat') u 7:11 w p pt 6 ps 1.0 lc rgb "#999999" t "every design", \
      ''  u 7:(($12 == 1 && $13 == 1) ? $11 : 1/0) w p pt 7 ps 0.9 lc rgb "#1f5fbf" t "robustly stable (box) and |S| <= 6 dB", \
