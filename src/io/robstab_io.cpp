@@ -1,17 +1,16 @@
 #include "io/robstab_io.hpp"
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <sstream>
 
 #include "core/io_error.hpp"
 #include "io/result_json.hpp"
+#include "io/spec_detail.hpp"
 #include "report/ledger.hpp"
 
 namespace dobshape::io {
@@ -52,37 +51,19 @@ const std::vector<SpecField>& robstab_spec_fields() {
 
 namespace {
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) { throw InvalidArgument(path + ": " + what); }
+using detail::fail;
+using detail::number;
 
 void only(const json& obj, const char* object, const std::string& path) {
-    if (!obj.is_object()) fail(path, std::string("expected an object, got ") + obj.type_name());
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-        bool ok = false;
-        std::string list;
-        for (const SpecField& f : robstab_spec_fields())
-            if (std::string(f.object) == object) {
-                ok = ok || it.key() == f.name;
-                list += (list.empty() ? "\"" : ", \"") + std::string(f.name) + "\"";
-            }
-        if (!ok) fail(path, "unknown field " + json(it.key()).dump(-1, ' ', false, json::error_handler_t::replace).substr(0, 42) +
-                                " (allowed: " + list + ")");
-    }
+    detail::only_fields(obj, robstab_spec_fields(), object, path);
 }
 
 std::string sub(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
-double number(const json& j, const std::string& path) {
-    if (!j.is_number()) fail(path, std::string("expected a number, got ") + j.type_name());
-    const double v = j.get<double>();
-    if (!std::isfinite(v) || (v != 0.0 && !(std::abs(v) >= limits::kMinMagnitude && std::abs(v) <= limits::kMaxMagnitude)))
-        fail(path, "not a finite number of magnitude within [1e-150, 1e150] (or zero)");
-    return v;
-}
-
 /// A coefficient: a number (kept as its shortest exact spelling) or an expression string.
 std::string coefficient(const json& j, const std::string& path) {
     if (j.is_number()) {
-        number(j, path);
+        detail::coefficient(j, path);
         char b[40];
         std::snprintf(b, sizeof b, "%.17g", j.get<double>());
         return std::string("(") + b + ")";
@@ -128,20 +109,20 @@ UncertainParameter parameter(const json& j, const std::string& path) {
         if (j.contains("nominal")) fail(sub(path, "nominal"), "not allowed with \"range\" (the nominal value is its midpoint)");
         const json& r = j["range"];
         if (!r.is_array() || r.size() != 2) fail(sub(path, "range"), "expected [lo, hi]");
-        const double lo = number(r[0], sub(path, "range") + "[0]"), hi = number(r[1], sub(path, "range") + "[1]");
+        const double lo = detail::coefficient(r[0], sub(path, "range") + "[0]"), hi = detail::coefficient(r[1], sub(path, "range") + "[1]");
         if (!(lo < hi)) fail(sub(path, "range"), "need lo < hi");
         p.nominal = 0.5 * (lo + hi);
         p.half = 0.5 * (hi - lo);
     } else {
         if (!j.contains("nominal")) fail(path, "missing field \"nominal\"");
-        p.nominal = number(j["nominal"], sub(path, "nominal"));
+        p.nominal = detail::coefficient(j["nominal"], sub(path, "nominal"));
         if (j.contains("percent")) {
-            const double pc = number(j["percent"], sub(path, "percent"));
+            const double pc = detail::coefficient(j["percent"], sub(path, "percent"));
             if (!(pc > 0.0)) fail(sub(path, "percent"), "must be > 0");
             if (p.nominal == 0.0) fail(sub(path, "percent"), "a relative range needs nominal != 0 (use plusminus or range)");
             p.half = std::abs(p.nominal) * pc / 100.0;
         } else {
-            p.half = number(j["plusminus"], sub(path, "plusminus"));
+            p.half = detail::coefficient(j["plusminus"], sub(path, "plusminus"));
             if (!(p.half > 0.0)) fail(sub(path, "plusminus"), "must be > 0");
         }
     }
@@ -242,29 +223,7 @@ RobstabSpec parse_robstab_spec(const json& j) {
 }
 
 RobstabSpec load_robstab_file(const std::string& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    if (fs::is_directory(fs::status(path, ec))) throw InvalidArgument(path + ": is a directory, not a spec file");
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) {
-        const int e = errno;
-        throw InvalidArgument(path + ": cannot open the spec file: " + std::strerror(e));
-    }
-    std::string text;
-    char buf[65536];
-    bool read_error = false;
-    while (text.size() <= limits::kMaxSpecBytes) {
-        const std::size_t n = std::fread(buf, 1, sizeof buf, f);
-        text.append(buf, n);
-        if (n < sizeof buf) {
-            read_error = std::ferror(f) != 0;
-            break;
-        }
-    }
-    const int e = errno;
-    std::fclose(f);
-    if (read_error) throw IoError(path + ": cannot read the spec file: " + std::strerror(e));
-    if (text.size() > limits::kMaxSpecBytes) throw InvalidArgument(path + ": larger than the limit for a spec file");
+    const std::string text = detail::read_spec_file(path);
     try {
         return parse_robstab_spec(parse_spec_json(text));
     } catch (const InvalidArgument& x) {

@@ -2,16 +2,13 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
 #include <complex>
 #include <cstdio>
-#include <cstring>
-#include <filesystem>
 #include <vector>
 
 #include "core/io_error.hpp"
+#include "io/spec_detail.hpp"
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
 #include "verify/checks.hpp"
@@ -69,21 +66,12 @@ namespace {
 using json = nlohmann::json;
 using cd = std::complex<double>;
 
-[[noreturn]] void fail(const std::string& path, const std::string& what) { throw InvalidArgument(path + ": " + what); }
+using detail::coefficient;
+using detail::fail;
+using detail::key_quoted;
+using detail::number;
 
 std::string type_name(const json& j) { return j.type_name(); }
-
-/// A key as it appears in a message: JSON-quoted (control characters escaped, so a message stays
-/// one line), cut to 40 characters so that a megabyte-long key does not make a megabyte message.
-std::string key_quoted(const std::string& key) {
-    std::string q = json(key).dump(-1, ' ', false, json::error_handler_t::replace);
-    if (q.size() > 42) {
-        std::size_t cut = 40;
-        while (cut > 1 && (static_cast<unsigned char>(q[cut]) & 0xC0) == 0x80) --cut;  // whole UTF-8 characters
-        q = q.substr(0, cut) + "...\"";
-    }
-    return q;
-}
 
 /// A key as a field-path component: bare when it is a plain name, quoted otherwise.
 std::string path_key(const std::string& key) {
@@ -94,27 +82,6 @@ std::string path_key(const std::string& key) {
 
 std::string field(const std::string& parent, const std::string& key) {
     return parent == "spec" ? path_key(key) : parent + "." + path_key(key);
-}
-
-double number(const json& j, const std::string& path) {
-    if (!j.is_number()) fail(path, std::string("expected a number, got ") + type_name(j));
-    const double v = j.get<double>();
-    if (!std::isfinite(v)) fail(path, "not a finite number");
-    return v;
-}
-
-/// A coefficient of a system (polynomial coefficient, root, gain, matrix entry): zero or of
-/// magnitude in [kMinMagnitude, kMaxMagnitude], so that the product and the ratio of any two
-/// accepted values are finite normal doubles (1e±300 < DBL_MAX ≈ 1.8e308); without the bound a
-/// finite 1e300 overflows in the first product (balancing, normalization) and the error
-/// surfaces later without a field name.
-double coefficient(const json& j, const std::string& path) {
-    const double v = number(j, path);
-    const double a = std::abs(v);
-    if (a != 0.0 && !(a >= limits::kMinMagnitude && a <= limits::kMaxMagnitude))
-        fail(path, "magnitude " + json(v).dump() + " outside the accepted range (zero or 1e-150 <= |x| <= 1e150, so "
-                   "that products and ratios of two coefficients cannot overflow)");
-    return v;
 }
 
 std::string count_limit(std::size_t n, std::size_t max, const char* what) {
@@ -129,16 +96,7 @@ const json& object_field(const json& obj, const char* key, const std::string& pa
 
 /// Refuses a field of \p obj that spec_fields() does not list for \p object.
 void only_fields(const json& obj, std::string_view object, const std::string& path) {
-    const std::vector<std::string> allowed = spec_field_names(object);
-    for (auto it = obj.begin(); it != obj.end(); ++it) {
-        bool ok = false;
-        for (const std::string& a : allowed) ok = ok || it.key() == a;
-        if (!ok) {
-            std::string list;
-            for (const std::string& a : allowed) list += (list.empty() ? "" : ", ") + std::string("\"") + a + "\"";
-            fail(path, "unknown field " + key_quoted(it.key()) + " (allowed: " + list + ")");
-        }
-    }
+    detail::only_fields(obj, spec_fields(), object, path);
 }
 
 std::vector<double> number_array(const json& j, const std::string& path, bool allow_empty) {
@@ -664,34 +622,7 @@ json parse_spec_json(std::string_view text) {
 DesignSpec parse_spec_text(std::string_view text) { return parse_spec(parse_spec_json(text)); }
 
 DesignSpec load_spec_file(const std::string& path) {
-    namespace fs = std::filesystem;
-    std::error_code ec;
-    const fs::file_status st = fs::status(path, ec);
-    if (fs::is_directory(st)) throw InvalidArgument(path + ": is a directory, not a spec file");
-    std::FILE* f = std::fopen(path.c_str(), "rb");
-    if (!f) {
-        const int e = errno;
-        throw InvalidArgument(path + ": cannot open the spec file: " + std::strerror(e));
-    }
-    // Read at most kMaxSpecBytes + 1 bytes: a bigger file (or an endless device such as
-    // /dev/zero) is refused without reading it all.
-    std::string text;
-    char buf[65536];
-    bool read_error = false;
-    while (text.size() <= limits::kMaxSpecBytes) {
-        const std::size_t n = std::fread(buf, 1, sizeof buf, f);
-        text.append(buf, n);
-        if (n < sizeof buf) {
-            read_error = std::ferror(f) != 0;
-            break;
-        }
-    }
-    const int e = errno;
-    std::fclose(f);
-    if (read_error) throw IoError(path + ": cannot read the spec file: " + std::strerror(e));
-    if (text.size() > limits::kMaxSpecBytes)
-        throw InvalidArgument(path + ": larger than " + std::to_string(limits::kMaxSpecBytes >> 20) +
-                              " MiB, the limit for a spec file");
+    const std::string text = detail::read_spec_file(path);
     try {
         return parse_spec_text(text);
     } catch (const InvalidArgument& ex) {
