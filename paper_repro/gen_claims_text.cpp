@@ -24,6 +24,7 @@
 #include "baseline.hpp"
 #include "design.hpp"
 #include "generator.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
 #include "synthesis/dob.hpp"
@@ -38,13 +39,6 @@ using cd = std::complex<double>;
 namespace {
 
 std::string f(double v, int digits = 4) { return fixed(v, digits); }
-
-double max_real_pole(const StateSpace& sys) {
-    const VectorXcd p = balance(sys).poles();
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
 
 struct NcfChecks {
     double factorization = 0.0;  ///< max |G − M̃⁻¹Ñ| / |G| on the grid
@@ -78,7 +72,7 @@ NcfChecks ncf_checks(const LoopShapingDesign& d) {
         const StateSpace Np(lcf.N.A, lcf.N.B, lcf.N.C, lcf.N.D + MatrixXd::Constant(1, 1, c.radius * std::sin(t)));
         const StateSpace Mp(lcf.M.A, lcf.M.B, lcf.M.C, lcf.M.D + MatrixXd::Constant(1, 1, c.radius * std::cos(t)));
         const StateSpace Gp = series(Np, inverse(Mp));  // (M̃ + Δ_M)⁻¹ (Ñ + Δ_N)
-        c.worst_abscissa = std::max(c.worst_abscissa, max_real_pole(feedback(Gp, d.K_inf, FeedbackSign::Positive)));
+        c.worst_abscissa = std::max(c.worst_abscissa, spectral_abscissa(feedback(Gp, d.K_inf, FeedbackSign::Positive)));
     }
     return c;
 }

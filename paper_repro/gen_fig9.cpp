@@ -25,6 +25,7 @@
 #include "design.hpp"
 #include "generator.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "robust/mu.hpp"
 #include "robust/uncertainty.hpp"
@@ -40,18 +41,6 @@ namespace {
 
 std::string f(double v, int digits = 4) { return fixed(v, digits); }
 std::string g(double v) { return sig(v, 6); }
-
-double abscissa(const MatrixXd& A) {
-    const VectorXcd p = balance(StateSpace(A, MatrixXd::Zero(A.rows(), 0), MatrixXd::Zero(0, A.rows()), MatrixXd::Zero(0, 0))).poles();
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
-
-SecondOrderUncertainty uncertainty() {
-    const PlantParameters p;
-    return {p.k, p.wn, p.zeta, kWnVariation, kZetaVariation};
-}
 
 struct LoopResult {
     std::string name;
@@ -95,13 +84,13 @@ LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading 
                    const std::vector<double>& base_grid_exp, int n_rays) {
     const auto& cs = case_study();
     const PaperDesign& pd = paper_design();
-    const SecondOrderUncertainty u = uncertainty();
+    const SecondOrderUncertainty u = fig9_uncertainty();
     LoopResult L;
     L.name = name;
     //! [fig9_mu]
     L.controller = dob_controller(cs.Gx, pd.x.K, Kdob, reading);
     L.M = uncertain_closed_loop(up, L.controller);
-    if (!(abscissa(L.M.A) < 0.0)) throw NumericalFailure(name + ": nominal closed loop is unstable");
+    if (!(spectral_abscissa(L.M.A) < 0.0)) throw NumericalFailure(name + ": nominal closed loop is unstable");
     const BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
     // base log grid refined around the lightly damped closed-loop modes (frequency_grid.hpp)
     FrequencyGridOptions go;
@@ -135,7 +124,7 @@ LoopResult analyse(const std::string& name, const StateSpace* Kdob, Fig3Reading 
     //! [fig9_bruteforce]
     // ground truth from the directly perturbed plant (companion form, not the LFT)
     auto direct = [&](const VectorXd& d) {
-        return abscissa(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), L.controller).A);
+        return spectral_abscissa(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), L.controller).A);
     };
     // scan k up to 3/μ_lower_peak (the brute force itself is independent of μ; only its range is set by it)
     const double k_hi = L.sweep.peak_lower > 0.0 ? 3.0 / L.sweep.peak_lower : 1e3;
@@ -196,7 +185,7 @@ nlohmann::json cmat(const MatrixXcd& X) {
 
 int main(int argc, char** argv) {
     return run_generator(argc, argv, "gen_fig9", [](GeneratorContext& ctx) {
-        const UncertainPlant up = second_order_parametric_lft(uncertainty());
+        const UncertainPlant up = second_order_parametric_lft(fig9_uncertainty());
         const PaperDesign& pd = paper_design();
         const std::vector<double> grid{0.0, 5.0, 500.0};  // 1 rad/s … 1e5 rad/s, 500 log points + mode refinement
         const int n_rays = 360;

@@ -11,6 +11,7 @@
 #include "analysis/hinf_norm.hpp"
 #include "design.hpp"
 #include "generator.hpp"
+#include "lti/abscissa.hpp"
 
 using namespace dobshape;
 using namespace dobshape::paper;
@@ -25,13 +26,6 @@ std::string signed_pct(double v) {
     char b[64];
     std::snprintf(b, sizeof b, "%+.1f", v);
     return b;
-}
-
-double spectral_abscissa(const StateSpace& s) {
-    double m = -std::numeric_limits<double>::infinity();
-    const auto p = s.poles();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
 }
 
 struct ChannelNumbers {

@@ -28,6 +28,7 @@
 #include "design.hpp"
 #include "generator.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "consistency.hpp"
 #include "reconstructed.hpp"
@@ -83,32 +84,24 @@ struct Robust {
     double crossing_w = 0.0;  ///< |Im| of the critical closed-loop pole at the brute-force worst point
 };
 
-double max_real_pole(const StateSpace& sys) {
-    const VectorXcd p = balance(sys).poles();
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
-
 Robust robust(const StateSpace& controller) {
-    const PlantParameters p0;
-    const SecondOrderUncertainty u{p0.k, p0.wn, p0.zeta, kWnVariation, kZetaVariation};
+    const SecondOrderUncertainty u = fig9_uncertainty();
     const UncertainPlant up = second_order_parametric_lft(u);
     const StateSpace M = uncertain_closed_loop(up, controller);
-    if (!(max_real_pole(M) < 0.0)) throw NumericalFailure("gen_reconstructed: nominal closed loop is unstable");
+    if (!(spectral_abscissa(M) < 0.0)) throw NumericalFailure("gen_reconstructed: nominal closed loop is unstable");
     const BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
     // 1 rad/s .. 1e5 rad/s: 120 log points plus 40 around each lightly damped mode of M, plus
     // 150 linear points over [0.6, 1.4] wn0 (the box at scale k <= 2.7 moves the plant's
     // resonance there; a closed-loop mode that the DOB has damped is not found by the mode
     // refinement, and the real-parameter mu peak is narrow): ~300 points at ~10 ms each.
     std::vector<double> w = mu_frequency_grid(M, 0.0, 5.0, 120, 0.05, 40);
-    for (int i = 0; i < 150; ++i) w.push_back(p0.wn * (0.6 + 0.8 * i / 149.0));
+    for (int i = 0; i < 150; ++i) w.push_back(u.wn * (0.6 + 0.8 * i / 149.0));
     std::sort(w.begin(), w.end());
     w.erase(std::unique(w.begin(), w.end()), w.end());
     Robust r;
     r.sweep = mu_sweep(M, s, w);
     const auto direct = [&](const VectorXd& d) {
-        return max_real_pole(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), controller));
+        return spectral_abscissa(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), controller));
     };
     const double k_hi = r.sweep.peak_lower > 0.0 ? 3.0 / r.sweep.peak_lower : 1e3;
     r.ray = rs_margin_bruteforce(direct, 2, 180, k_hi, 150);

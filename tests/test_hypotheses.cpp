@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "design.hpp"
 #include "hypotheses.hpp"
+#include "lti/abscissa.hpp"
 #include "synthesis/dob.hpp"
 #include "synthesis/loop_shaping.hpp"
 #include "time_study.hpp"
@@ -25,12 +26,6 @@ using cd = std::complex<double>;
 namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double abscissa(const StateSpace& s) {
-    const VectorXcd p = s.poles();
-    double m = -1e300;
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
 }  // namespace
 
 TEST_CASE("printed-Q classical DOB equals Eq. (15) evaluated directly", "[hypotheses]") {
@@ -53,7 +48,7 @@ TEST_CASE("printed-Q classical DOB equals Eq. (15) evaluated directly", "[hypoth
         CHECK(std::abs(fs.at(kTwoPi * fz)(0, 0) - sref) <= 1e-8 * std::abs(sref));
     }
     // the nominal loop is stable (the classical DOB keeps the poles of the K_x loop and of Q)
-    CHECK(abscissa(dob_closed_loop(case_study().Gx, C)) < 0.0);
+    CHECK(spectral_abscissa(dob_closed_loop(case_study().Gx, C)) < 0.0);
 }
 
 TEST_CASE("reading (b) with an integrating K_DOB: one copy, an asymptotically stable loop", "[hypotheses]") {
@@ -65,7 +60,7 @@ TEST_CASE("reading (b) with an integrating K_DOB: one copy, an asymptotically st
     const LoopShapingDesign d = ncfsyn(cs.Gx, to_ss(variants.front().w), cs.Wdob2, opt);
     const StateSpace C = dob_controller(cs.Gx, pd.x.K, &d.K, Fig3Reading::Classical);
     CHECK(C.nx() == cs.Gx.nx() + pd.x.K.nx() + d.K.nx());
-    CHECK(abscissa(dob_closed_loop(cs.Gx, C)) < 0.0);
+    CHECK(spectral_abscissa(dob_closed_loop(cs.Gx, C)) < 0.0);
 }
 
 TEST_CASE("the coefficient comparison returns 0 half-units on the printed Q itself", "[hypotheses]") {

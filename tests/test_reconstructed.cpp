@@ -13,6 +13,7 @@
 #include "consistency.hpp"
 #include "core/error.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
 #include "synthesis/loop_shaping.hpp"
@@ -70,12 +71,6 @@ TEST_CASE("box_abscissa rejects a degenerate grid", "[reconstructed]") {
 // seeded random designs, the weight family, the reading-(b) controller with one copy of K_DOB.
 
 namespace {
-double max_re(const StateSpace& s) {
-    const VectorXcd p = s.poles();
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
 }  // namespace
 
 TEST_CASE("DC identity Q(0) = -L(0)/(1 - L(0)) on seeded random designs", "[reconstructed][consistency]") {
@@ -107,7 +102,7 @@ TEST_CASE("DC identity Q(0) = -L(0)/(1 - L(0)) on seeded random designs", "[reco
         CHECK(std::abs(q0 + l0 / (1.0 - l0)) <= 1e-10 * (1.0 + std::abs(q0)));
         CHECK(std::abs(l0.imag()) <= 1e-12 * (1.0 + std::abs(l0)));  // real at DC
         CHECK(std::abs(q0) < 1.0);  // finite L(0): |Q(0)| != 1 ...
-        if (max_re(d.K) < 0.0) CHECK(l0.real() < 1.0);  // ... and a stable K needs L(0) < 1 for a stable loop
+        if (spectral_abscissa(d.K) < 0.0) CHECK(l0.real() < 1.0);  // ... and a stable K needs L(0) < 1 for a stable loop
     }
     CHECK(designed >= 8);
 }
@@ -183,8 +178,8 @@ TEST_CASE("an integral-action design of the family: closed loop stable by two ro
         worst = std::max(worst, best);
     }
     CHECK(worst < 1e-6);  // pole sets agree: eigenvalues of different realizations, ~1e-9 relative measured
-    CHECK(max_re(output_sensitivity(cs.Gx, d.K)) < 0.0);
-    CHECK(max_re(output_sensitivity(cs.Gx, xc.design.K)) < 0.0);
+    CHECK(spectral_abscissa(output_sensitivity(cs.Gx, d.K)) < 0.0);
+    CHECK(spectral_abscissa(output_sensitivity(cs.Gx, xc.design.K)) < 0.0);
     // the same controller at 40 kHz: every eigenvalue of the sampled-data loop inside the unit circle
     const SampledDataLoop loop(cs.Gx, discrete_controller(C).K);
     const VectorXcd ev = dense::eigenvalues(loop.closed_loop().A);

@@ -20,6 +20,7 @@
 #include "case_study.hpp"
 #include "design.hpp"
 #include "io/robstab_io.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "robust/mu.hpp"
 #include "robust/robstab.hpp"
@@ -33,13 +34,6 @@ using cd = std::complex<double>;
 namespace {
 
 const std::string kSrc = DOBSHAPE_SOURCE_DIR;
-
-double abscissa(const MatrixXd& A) {
-    const VectorXcd ev = A.eigenvalues();
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < ev.size(); ++i) m = std::max(m, ev[i].real());
-    return m;
-}
 
 std::string num(double v) {
     char b[40];
@@ -225,7 +219,7 @@ PaperCase paper_case() {
     c.Ky = StateSpace(c.Kry.A, c.Kry.B.rightCols(1), c.Kry.C, c.Kry.D.rightCols(1));
     c.pp = parametric_tf({{"wn", p0.wn, kWnVariation * p0.wn}, {"zeta", p0.zeta, kZetaVariation * p0.zeta}},
                          {num(p0.k) + "*wn^2"}, {"1", "2*zeta*wn", "wn^2"});
-    c.u = {p0.k, p0.wn, p0.zeta, kWnVariation, kZetaVariation};
+    c.u = fig9_uncertainty(p0);
     return c;
 }
 
@@ -241,7 +235,7 @@ TEST_CASE("the paper's two-parameter case: the general LFT gives Fig. 9's mu at 
     BlockStructure s;
     for (Index r : L.up.repetitions) s.blocks.push_back({BlockType::RealScalar, r});
     // ground truth as in gen_fig9: rays of closed-loop eigenvalues of the directly perturbed plant
-    auto direct = [&](const VectorXd& d) { return abscissa(dob_closed_loop(second_order_perturbed(c.u, d(0), d(1)), c.Kry).A); };
+    auto direct = [&](const VectorXd& d) { return spectral_abscissa(dob_closed_loop(second_order_perturbed(c.u, d(0), d(1)), c.Kry).A); };
     const RayMargin ray = rs_margin_bruteforce(direct, 2, 120, 2.0, 150);
     REQUIRE(std::isfinite(ray.k_max));
     // the crossing frequency at the brute-force worst point
@@ -281,7 +275,7 @@ TEST_CASE("robstab on the paper's two-parameter case equals the Fig. 9 route and
     o.base_points = 200;
     const RobstabResult r = robstab(c.pp, c.Ky, o);
     CHECK(r.lower_exact);
-    auto direct = [&](const VectorXd& d) { return abscissa(dob_closed_loop(second_order_perturbed(c.u, d(0), d(1)), c.Kry).A); };
+    auto direct = [&](const VectorXd& d) { return spectral_abscissa(dob_closed_loop(second_order_perturbed(c.u, d(0), d(1)), c.Kry).A); };
     const RayMargin ray = rs_margin_bruteforce(direct, 2, 360, 3.0 * r.margin_upper, 150);
     // Fig. 9's bracket tolerance, 1e-6 of 1/k_max
     CHECK(r.margin_lower <= ray.k_max * (1.0 + 1e-6));

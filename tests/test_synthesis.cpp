@@ -10,6 +10,7 @@
 #include "analysis/hinf_norm.hpp"
 #include "design.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
 #include "synthesis/dob.hpp"
@@ -20,13 +21,6 @@ using cd = std::complex<double>;
 static constexpr double kEps = std::numeric_limits<double>::epsilon();
 
 namespace {
-
-double max_real_pole(const StateSpace& s) {
-    double m = -std::numeric_limits<double>::infinity();
-    const auto p = s.poles();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
 
 /// Largest singular value on a dense log grid, refined by golden section around the best point.
 double grid_peak(const StateSpace& s, double lo, double hi, int n) {
@@ -112,7 +106,7 @@ TEST_CASE("McFarlane-Glover on a random MIMO plant with D != 0", "[synthesis]") 
     CHECK(d.margin.care_z.rel_residual <= 1e3 * kEps);
     CHECK(std::abs(d.gamma - 1.1 * d.margin.gamma_min) <= 4 * kEps * d.gamma);
     // positive feedback u = K y stabilizes the loop
-    CHECK(max_real_pole(output_sensitivity(d.Gs, d.K_inf)) < 0.0);
+    CHECK(spectral_abscissa(output_sensitivity(d.Gs, d.K_inf)) < 0.0);
     const LeftCoprimeFactors f = normalized_lcf(d.Gs, d.margin);
     const HinfNormResult h = hinf_norm(robust_stability_tf(d.Gs, d.K_inf, f));
     REQUIRE(h.ok);
@@ -133,8 +127,8 @@ TEST_CASE("the paper's design: margins, stability and achieved norms", "[synthes
         // the solution to far below the printed three digits
         CHECK(d->margin.care_x.rel_residual <= 1e-10);
         CHECK(d->margin.care_z.rel_residual <= 1e-10);
-        CHECK(max_real_pole(output_sensitivity(d->Gs, d->K_inf)) < 0.0);
-        CHECK(max_real_pole(output_sensitivity(d == &pd.full ? paper::case_study().G : paper::case_study().Gx, d->K)) < 0.0);
+        CHECK(spectral_abscissa(output_sensitivity(d->Gs, d->K_inf)) < 0.0);
+        CHECK(spectral_abscissa(output_sensitivity(d == &pd.full ? paper::case_study().G : paper::case_study().Gx, d->K)) < 0.0);
         const LeftCoprimeFactors f = normalized_lcf(d->Gs, d->margin);
         const StateSpace T = robust_stability_tf(d->Gs, d->K_inf, f);
         const HinfNormResult h = hinf_norm(T);

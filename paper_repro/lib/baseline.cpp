@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "design.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "robust/mu.hpp"
 #include "robust/uncertainty.hpp"
 #include "synthesis/classical_dob.hpp"
@@ -21,14 +22,6 @@
 namespace dobshape::paper {
 
 namespace {
-
-double abscissa(const MatrixXd& A) {
-    if (A.rows() == 0) return -std::numeric_limits<double>::infinity();
-    const VectorXcd e = dense::eigenvalues(A);
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < e.size(); ++i) m = std::max(m, e[i].real());
-    return m;
-}
 
 /// d_out → y of dob_closed_loop (inputs [r; d_out], outputs [y; u]).
 StateSpace sensitivity_of(const StateSpace& cl) {
@@ -48,8 +41,7 @@ BaselineComparison baseline_comparison(bool with_rs, int n_rays) {
     b.qc_cutoff_hz = minus3db_frequency(to_ss(b.Qc_zpk)) / two_pi;
     b.q_ls_cutoff_hz = minus3db_frequency(q_filter(cs.Gx, pd.dob.K)) / two_pi;
 
-    const PlantParameters pp;
-    const SecondOrderUncertainty unc{pp.k, pp.wn, pp.zeta, kWnVariation, kZetaVariation};
+    const SecondOrderUncertainty unc = fig9_uncertainty();
     // ωn(1 + 0.15 k δ1) reaches 0 at k = 1/0.15 ≈ 6.7: scan below that.
     b.rs_k_hi = 0.9 / kWnVariation;
 
@@ -58,7 +50,7 @@ BaselineComparison baseline_comparison(bool with_rs, int n_rays) {
         L.name = name;
         L.controller = C;
         const StateSpace cl = dob_closed_loop(cs.Gx, C);
-        L.abscissa = abscissa(cl.A);
+        L.abscissa = spectral_abscissa(cl.A);
         if (!(L.abscissa < 0.0)) throw NumericalFailure(name + ": nominal closed loop is unstable");
         L.S = sensitivity_of(cl);
         const HinfNormResult h = hinf_norm(L.S);
@@ -70,7 +62,7 @@ BaselineComparison baseline_comparison(bool with_rs, int n_rays) {
         L.s_10hz = std::abs(fr.at(two_pi * 10.0)(0, 0));
         if (with_rs) {
             auto direct = [&](const VectorXd& d) {
-                return abscissa(dob_closed_loop(second_order_perturbed(unc, d(0), d(1)), C).A);
+                return spectral_abscissa(dob_closed_loop(second_order_perturbed(unc, d(0), d(1)), C).A);
             };
             L.rs_k_max = rs_margin_bruteforce(direct, 2, n_rays, b.rs_k_hi, 60).k_max;
         } else {

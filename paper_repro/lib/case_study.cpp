@@ -1,6 +1,7 @@
 #include "case_study.hpp"
 
 #include "lti/interconnect.hpp"
+#include "robust/uncertainty.hpp"
 
 namespace dobshape::paper {
 
@@ -43,5 +44,7 @@ const CaseStudy& case_study() {
     }();
     return cs;
 }
+
+SecondOrderUncertainty fig9_uncertainty(const PlantParameters& p) { return {p.k, p.wn, p.zeta, kWnVariation, kZetaVariation}; }
 
 }  // namespace dobshape::paper

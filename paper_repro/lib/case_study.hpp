@@ -42,6 +42,16 @@ inline constexpr double kGammaFactor = 1.1;
 inline constexpr double kWnVariation = 0.15;
 inline constexpr double kZetaVariation = 0.05;
 
+}  // namespace dobshape::paper
+namespace dobshape {
+struct SecondOrderUncertainty;  // robust/uncertainty.hpp
+}  // namespace dobshape
+namespace dobshape::paper {
+
+/// The uncertainty box of Sec. 4 (Fig. 9) around plant \p p of Eq. (11): ωn within ±kWnVariation,
+/// ζ within ±kZetaVariation, relative to the nominal values (include robust/uncertainty.hpp to use it).
+SecondOrderUncertainty fig9_uncertainty(const PlantParameters& p = {});
+
 /// The two channels of Eq. (12) as state-space models.
 struct CaseStudy {
     StateSpace Gx;              ///< Eq. (11)

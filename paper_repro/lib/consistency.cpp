@@ -13,6 +13,7 @@
 #include "core/error.hpp"
 #include "design.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "reconstructed.hpp"
 #include "synthesis/dob.hpp"
@@ -24,27 +25,7 @@ namespace {
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-double max_real_pole(const StateSpace& sys) {
-    const VectorXcd p = sys.poles();
-    double m = -kInf;
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
 }  // namespace
-
-double box_abscissa_controller(const StateSpace& C, int n_wn, int n_zeta) {
-    if (n_wn < 2 || n_zeta < 2) throw InvalidArgument("box_abscissa_controller: need at least 2 grid points per parameter");
-    const PlantParameters p0;
-    double worst = -kInf;
-    for (int i = 0; i < n_wn; ++i)
-        for (int k = 0; k < n_zeta; ++k) {
-            PlantParameters p = p0;
-            p.wn = p0.wn * (1.0 - kWnVariation + 2.0 * kWnVariation * i / (n_wn - 1));
-            p.zeta = p0.zeta * (1.0 - kZetaVariation + 2.0 * kZetaVariation * k / (n_zeta - 1));
-            worst = std::max(worst, max_real_pole(dob_closed_loop(to_ss(plant_tf(p)), C)));
-        }
-    return worst;
-}
 
 //! [family_w_dob1]
 TransferFunction family_w_dob1(const DobWeightParams& p, const PlantParameters& g) {
@@ -174,9 +155,9 @@ DesignScore score_design(const DobWeightParams& p, XWeight x, int box_n) {
         const StateSpace C = dob_controller(cs.Gx, xc.design.K, &d.K, Fig3Reading::Classical);
         // nominal stability by two routes: the loop of G and the controller (one copy of K_DOB), and the two
         // channel loops whose characteristic polynomials multiply to it (dob.hpp, reading (b))
-        const double a_loop = max_real_pole(dob_closed_loop(cs.Gx, C));
-        const double a_chan = std::max(max_real_pole(output_sensitivity(cs.Gx, d.K)),
-                                       max_real_pole(output_sensitivity(cs.Gx, xc.design.K)));
+        const double a_loop = spectral_abscissa(dob_closed_loop(cs.Gx, C));
+        const double a_chan = std::max(spectral_abscissa(output_sensitivity(cs.Gx, d.K)),
+                                       spectral_abscissa(output_sensitivity(cs.Gx, xc.design.K)));
         if (!(a_loop < 0.0) || !(a_chan < 0.0)) {
             s.failure = "nominal closed loop unstable (max Re " + std::to_string(a_loop) + ", channels " +
                         std::to_string(a_chan) + ")";

@@ -119,10 +119,6 @@ ConsistencySweep consistency_sweep(SweepSize size);
 std::vector<unsigned> maximal_subsets(const std::vector<DesignScore>& designs);
 
 
-/// Largest real part of the closed-loop poles of a fixed controller C (inputs [r; y]) over an
-/// n_wn x n_zeta grid of the box ω_n ∈ [0.85, 1.15] ω_n0, ζ ∈ [0.95, 1.05] ζ_0 (Sec. 4).
-double box_abscissa_controller(const StateSpace& C, int n_wn, int n_zeta);
-
 /// The reconstructed design with integral action (ours): W_DOB1 of the family with an integrator
 /// (g_0 = ∞, ζ_z = 0.1) and W_x1 with integral action; among f_c ∈ {40, 50, 60, 80, 100, 200, 300} Hz
 /// and r ∈ {2, 5, 10}, the candidates that are robustly stable on the box grid, have |S| ≤ 6 dB and

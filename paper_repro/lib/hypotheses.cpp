@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "design.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "robust/uncertainty.hpp"
 #include "synthesis/classical_dob.hpp"
@@ -24,19 +25,6 @@ namespace dobshape::paper::hypotheses {
 namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
-
-double abscissa(const StateSpace& s) {
-    if (s.nx() == 0) return -std::numeric_limits<double>::infinity();
-    const VectorXcd p = balance(s).poles();
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
-
-SecondOrderUncertainty box() {
-    const PlantParameters p;
-    return {p.k, p.wn, p.zeta, kWnVariation, kZetaVariation};
-}
 
 /// Half a unit of the second significant digit of c (every coefficient of Eq. (15) is printed
 /// as d.d × 10^e).
@@ -58,7 +46,7 @@ StateSpace sensitivity_of_controller(const StateSpace& controller) {
 SensitivityNumbers sensitivity_numbers(const StateSpace& controller) {
     const CaseStudy& cs = case_study();
     const StateSpace S = sensitivity_of_controller(controller);
-    if (!(abscissa(S) < 0.0)) throw NumericalFailure("sensitivity_numbers: the nominal loop is unstable");
+    if (!(spectral_abscissa(S) < 0.0)) throw NumericalFailure("sensitivity_numbers: the nominal loop is unstable");
     const StateSpace S0 = dob_output_sensitivity(cs.Gx, paper_design().x.K, nullptr, Fig3Reading::InnerLoop);
     const HinfNormResult h = hinf_norm(S);
     if (!h.ok) throw NumericalFailure("sensitivity_numbers: H-inf norm of S: " + h.failure);
@@ -100,10 +88,10 @@ TrackingNumbers tracking_numbers(const StateSpace& controller, const Scenario& s
 
 //! [robust_numbers]
 RobustNumbers robust_numbers(const StateSpace& controller, std::size_t n_base, int n_rays) {
-    const SecondOrderUncertainty u = box();
+    const SecondOrderUncertainty u = fig9_uncertainty();
     const UncertainPlant up = second_order_parametric_lft(u);
     const StateSpace M = uncertain_closed_loop(up, controller);
-    if (!(abscissa(M) < 0.0)) throw NumericalFailure("robust_numbers: the nominal loop is unstable");
+    if (!(spectral_abscissa(M) < 0.0)) throw NumericalFailure("robust_numbers: the nominal loop is unstable");
     const BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
     FrequencyGridOptions go;
     go.points_per_mode = 81;
@@ -120,7 +108,7 @@ RobustNumbers robust_numbers(const StateSpace& controller, std::size_t n_base, i
         w.erase(std::unique(w.begin(), w.end()), w.end());
         r.sweep = mu_sweep(M, s, w);
     }
-    auto direct = [&](const VectorXd& d) { return abscissa(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), controller)); };
+    auto direct = [&](const VectorXd& d) { return spectral_abscissa(dob_closed_loop(second_order_perturbed(u, d(0), d(1)), controller)); };
     const double k_hi = r.sweep.peak_lower > 0.0 ? 3.0 / r.sweep.peak_lower : 1e3;
     r.ray = rs_margin_bruteforce(direct, 2, n_rays, k_hi, 150);
     return r;

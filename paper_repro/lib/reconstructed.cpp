@@ -1,11 +1,13 @@
 #include "reconstructed.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 
 #include "analysis/freqresp.hpp"
 #include "core/error.hpp"
+#include "lti/abscissa.hpp"
 #include "synthesis/dob.hpp"
 
 namespace dobshape::paper {
@@ -57,17 +59,19 @@ double cutoff_hz(const StateSpace& H) {
 
 double box_abscissa(const StateSpace& K_x, const StateSpace* K_dob, Fig3Reading reading, int n_wn, int n_zeta) {
     if (n_wn < 2 || n_zeta < 2) throw InvalidArgument("box_abscissa: need at least 2 grid points per parameter");
-    const StateSpace& Gnom = case_study().Gx;
-    const StateSpace C = dob_controller(Gnom, K_x, K_dob, reading);
+    return box_abscissa_controller(dob_controller(case_study().Gx, K_x, K_dob, reading), n_wn, n_zeta);
+}
+
+double box_abscissa_controller(const StateSpace& C, int n_wn, int n_zeta) {
+    if (n_wn < 2 || n_zeta < 2) throw InvalidArgument("box_abscissa_controller: need at least 2 grid points per parameter");
     const PlantParameters p0;
     double worst = -std::numeric_limits<double>::infinity();
     for (int i = 0; i < n_wn; ++i)
         for (int k = 0; k < n_zeta; ++k) {
             PlantParameters p = p0;
-            p.wn = p0.wn * (0.85 + 0.30 * i / (n_wn - 1));
-            p.zeta = p0.zeta * (0.95 + 0.10 * k / (n_zeta - 1));
-            const auto poles = dob_closed_loop(to_ss(plant_tf(p)), C).poles();
-            for (Index j = 0; j < poles.size(); ++j) worst = std::max(worst, poles[j].real());
+            p.wn = p0.wn * (1.0 - kWnVariation + 2.0 * kWnVariation * i / (n_wn - 1));
+            p.zeta = p0.zeta * (1.0 - kZetaVariation + 2.0 * kZetaVariation * k / (n_zeta - 1));
+            worst = std::max(worst, spectral_abscissa(dob_closed_loop(to_ss(plant_tf(p)), C)));
         }
     return worst;
 }

@@ -60,6 +60,11 @@ double cutoff_hz(const StateSpace& H);
 /// eigenvalue check of the box, not the structured singular value. \pre n_wn, n_zeta >= 2.
 double box_abscissa(const StateSpace& K_x, const StateSpace* K_dob, Fig3Reading reading, int n_wn, int n_zeta);
 
+/// The same for a fixed controller C (inputs [r; y], from dob_controller() or any other
+/// construction): the largest real part of the closed-loop poles over the n_wn x n_zeta grid of
+/// the box (the edges included). box_abscissa() is this with C = dob_controller(G_x, K_x, K_dob).
+double box_abscissa_controller(const StateSpace& C, int n_wn, int n_zeta);
+
 /// The reconstructed design and the outcomes used to select it.
 struct ReconstructedDesign {
     ReconstructedParameters params;

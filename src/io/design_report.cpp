@@ -23,6 +23,7 @@
 #include "core/io_error.hpp"
 #include "io/result_json.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/discretize.hpp"
 #include "lti/interconnect.hpp"
 #include "report/ledger.hpp"
@@ -101,14 +102,6 @@ Zpk siso_zpk(const StateSpace& G) {
         k = (G.C * v)(0, 0);
     }
     return Zpk(zv, pv, k);
-}
-
-double max_re(const MatrixXd& A) {
-    double m = -std::numeric_limits<double>::infinity();
-    if (A.rows() == 0) return m;
-    const VectorXcd e = dense::eigenvalues(A);
-    for (Index i = 0; i < e.size(); ++i) m = std::max(m, e[i].real());
-    return m;
 }
 
 double hinf_or_nan(const StateSpace& s) {
@@ -319,7 +312,7 @@ std::string classical_baseline_section(const StateSpace& G, const StateSpace& K,
         const Zpk Qc = binomial_q_zpk(n, r, tau);
         const StateSpace Qc_ss = to_ss(Qc), one_minus_qc = to_ss(binomial_one_minus_q(n, r, tau));
         const StateSpace C = classical_dob_controller(P, Qc, StateSpace::gain(MatrixXd::Zero(1, 1)));
-        const double ab_c = max_re(dob_closed_loop(G, C).A);
+        const double ab_c = spectral_abscissa(dob_closed_loop(G, C).A);
         const StateSpace S_ls = output_sensitivity(G, K);  // (1 − G K)^-1 = 1 − Q (Eq. 10)
         const double w10 = wc / 10.0;
         const double s10_ls = std::abs(evalfr(S_ls, {0.0, w10})(0, 0)), s10_c = std::abs(evalfr(one_minus_qc, {0.0, w10})(0, 0));
@@ -337,7 +330,7 @@ std::string classical_baseline_section(const StateSpace& G, const StateSpace& K,
            << "| peak abs(1 - Q) [dB] (sensitivity peak) | " << sig(db(pk_s_ls), 3) << " | " << sig(db(pk_s_c), 3) << " |\n"
            << "| abs(1 - Q) at f_c/10 [dB] (low-frequency rejection) | " << sig(db(s10_ls), 3) << " | " << sig(db(s10_c), 3)
            << " |\n"
-           << "| DOB loop alone: largest closed-loop pole real part [rad/s] | " << sig(max_re(S_ls.A), 3) << " | "
+           << "| DOB loop alone: largest closed-loop pole real part [rad/s] | " << sig(spectral_abscissa(S_ls.A), 3) << " | "
            << sig(ab_c, 3) << " |\n";
         // side by side: the two sensitivities (and Q) on the report's grid
         const FrequencyResponse fs_ls(S_ls), fs_c(one_minus_qc), fq_ls(Q_ls), fq_c(Qc_ss);
@@ -377,7 +370,7 @@ std::string classical_baseline_section(const StateSpace& G, const StateSpace& K,
         } else {
             md << "\nNo step comparison: the classical loop is not internally stable (largest closed-loop pole real part "
                << sig(ab_c, 3) << " rad/s); its nominal inverse P^-1 cancels the plant's poles"
-               << (max_re(G.A) >= 0.0 ? ", among them the unstable ones" : "") << ".\n";
+               << (spectral_abscissa(G.A) >= 0.0 ? ", among them the unstable ones" : "") << ".\n";
         }
         md << "\nThe classical filter rejects " << (s10_c < s10_ls ? "more" : "less") << " at f_c/10 ("
            << sig(db(s10_c), 3) << " dB against " << sig(db(s10_ls), 3) << " dB) and its |1 - Q| peak is "
@@ -953,8 +946,8 @@ void write_design_report(const DesignSpec& spec, const std::string& spec_path, c
     if (step.settled) md << ", within 2 % of it after " << sig(step.settle_t, 3) << " s";
     else md << "; it has not settled within 2 % in the " << sig(step.t.back(), 3) << " s shown";
     md << ".";
-    if (max_re(G.A) >= 0.0 && !discrete)
-        md << " The plant is open-loop unstable (largest pole real part " << sig(max_re(G.A), 3)
+    if (spectral_abscissa(G.A) >= 0.0 && !discrete)
+        md << " The plant is open-loop unstable (largest pole real part " << sig(spectral_abscissa(G.A), 3)
            << " rad/s); the loop with K is stable, so the response is bounded.";
     md << "\n\n" << figure_md("step_disturbance");
 

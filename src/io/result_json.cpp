@@ -9,6 +9,7 @@
 #include "analysis/freqresp.hpp"
 #include "export/sos.hpp"
 #include "linalg/dense.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/dob.hpp"
 #include "synthesis/ncf.hpp"
@@ -19,13 +20,6 @@ namespace dobshape::io {
 namespace {
 
 using json = nlohmann::json;
-
-double abscissa(const StateSpace& G) {
-    double m = -std::numeric_limits<double>::infinity();
-    const VectorXcd p = G.poles();
-    for (Index i = 0; i < p.size(); ++i) m = std::max(m, p[i].real());
-    return m;
-}
 
 json care_json(const CareResult& c) {
     return {{"ok", c.ok},
@@ -100,7 +94,7 @@ DesignRun run_design(const DesignSpec& spec) {
     // balanced first (an exact similarity): K carries modes up to ~1e8 rad/s with gains ~1e10 on
     // some plants, and the unbalanced closed-loop matrix then put a stable pole at +2.45
     const StateSpace S = balance(output_sensitivity(spec.plant, r.design.K));
-    r.closed_loop_abscissa = discrete ? spectral_radius_of(S) : abscissa(S);
+    r.closed_loop_abscissa = discrete ? spectral_radius_of(S) : spectral_abscissa(S);
     if (!(discrete ? r.closed_loop_abscissa < 1.0 : r.closed_loop_abscissa < 0.0))
         throw NumericalFailure(std::string("the closed loop of the plant and K is not stable (") +
                                (discrete ? "largest pole magnitude " : "largest pole real part ") +

@@ -13,6 +13,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "analysis/frequency_grid.hpp"
+#include "lti/abscissa.hpp"
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
 
@@ -273,14 +274,6 @@ DeltaPoly expr_poly(const ParamExpression& e, const std::vector<UncertainParamet
     DeltaPoly p = to_poly(*e.root(), params, e.text());
     for (auto it = p.begin(); it != p.end();) it = it->second == 0.0 ? p.erase(it) : std::next(it);
     return p;
-}
-
-double abscissa_of(const MatrixXd& A) {
-    if (A.rows() == 0) return -std::numeric_limits<double>::infinity();
-    const VectorXcd ev = A.eigenvalues();
-    double m = -std::numeric_limits<double>::infinity();
-    for (Index i = 0; i < ev.size(); ++i) m = std::max(m, ev[i].real());
-    return m;
 }
 
 void check_params(const std::vector<UncertainParameter>& params) {
@@ -722,14 +715,14 @@ RobstabResult robstab(const ParametricPlant& pp, const StateSpace& K, const Robs
                               " inputs (u = K y)");
     const Index np = static_cast<Index>(pp.params.size());
     RobstabResult r;
-    auto direct_abscissa = [&](const VectorXd& delta) { return abscissa_of(closed_loop_matrix(pp.at(pp.physical(delta)), K)); };
+    auto direct_abscissa = [&](const VectorXd& delta) { return spectral_abscissa(closed_loop_matrix(pp.at(pp.physical(delta)), K)); };
     r.nominal_abscissa = direct_abscissa(VectorXd::Zero(np));
     if (!(r.nominal_abscissa < 0.0))
         throw NumericalFailure("the nominal closed loop is not stable (largest real part of its poles " +
                                std::to_string(r.nominal_abscissa) + " rad/s): robust stability is not defined");
     r.lft = parametric_lft(pp, o.seed);
     r.M = lft(r.lft.up.P, K);
-    if (!(abscissa_of(r.M.A) < 0.0))
+    if (!(spectral_abscissa(r.M.A) < 0.0))
         throw NumericalFailure("the LFT's nominal closed loop is not stable although the direct one is");
     for (Index rep : r.lft.up.repetitions) r.structure.blocks.push_back({BlockType::RealScalar, rep});
     // exact lower bound (mu.hpp): one real block (real eigenvalues), or two with one of size 1
