@@ -1,4 +1,4 @@
-// dobshape: the command-line design tool (issue 7).
+// dobshape: the command-line design tool.
 //
 //   dobshape design SPEC.json [--out FILE]           the design result as JSON (stdout or FILE)
 //   dobshape export SPEC.json --format c-header|json --out FILE

@@ -1,5 +1,5 @@
-// care() on stable plants whose Riccati solutions span many decades (issue: "misleading
-// refusal"). Before commit 8d1b3d8 such plants were refused with "U11 singular: (A, G) not
+// care() on stable plants whose Riccati solutions span many decades (the "misleading
+// refusal" it once gave). Before commit 8d1b3d8 such plants were refused with "U11 singular: (A, G) not
 // stabilizable or (Q, A) not detectable", which is false for a stable A. The plants are
 // generated here from seeds (SISO, 2-8 states: high gain, near pole-zero cancellations, poles
 // spread over up to 8 decades, zpk/tf/ss forms, with and without weights), as in the search

@@ -170,7 +170,7 @@ auto named(const std::string& path, F&& f) -> decltype(f()) {
     }
 }
 
-/// Realization check of a tf/zpk (issue: a denominator expanded from (s + 1)^30 gave a
+/// Realization check of a tf/zpk (the failure it catches: a denominator expanded from (s + 1)^30 gave a
 /// realization with DC gain 0.80 instead of 1). The realization must reproduce the given
 /// polynomials / roots to 1e-6 relative wherever they can be evaluated accurately (the
 /// allowance adds their own Horner rounding bound, verify::tf_realization_mismatch): a
