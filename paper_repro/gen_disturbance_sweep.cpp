@@ -4,7 +4,7 @@
 // (13 nm); its spectrum shape and its realization are our assumptions (sim/disturbance.hpp:
 // Butterworth low-pass of order 2 of seeded white noise). Here every combination of
 // several seeds and the filter orders 1 to 4 is recalibrated on its own to the 13 nm no-DOB error
-// (hypotheses::calibrate_corner_for), and the DOB errors are computed on it: reading (a),
+// (calibrate_corner), and the DOB errors are computed on it: reading (a),
 // reading (b) and the printed Eq. (15) Q in the classical DOB, under the Fig. 7 conditions
 // otherwise (40 kHz, residualize + Tustin, the same steady-state window).
 //
@@ -71,7 +71,7 @@ int main(int argc, char** argv) {
                 Row r;
                 r.seed = kDisturbanceSeed + static_cast<std::uint64_t>(is);
                 r.order = order;
-                r.corner_hz = hy::calibrate_corner_for(kNoDobClaim, r.seed, order, t_ss, rel_tol, 0.5, 200.0, 6);
+                r.corner_hz = calibrate_corner(kNoDobClaim, t_ss, r.seed, order, rel_tol, 0.5, 200.0, 6);
                 LowFrequencyDisturbance gen(disturbance_spec(r.corner_hz, r.seed, order));
                 const std::vector<double> d = gen.generate();
                 Scenario sc;

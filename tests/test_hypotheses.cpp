@@ -96,11 +96,19 @@ TEST_CASE("integrating W_DOB1 variants: a pole at s = 0, the printed weight othe
     }
 }
 
-TEST_CASE("calibrate_corner_for agrees with the bisection of calibrate_corner", "[hypotheses][.slow]") {
+TEST_CASE("calibrate_corner: the corner gives the target error and a bisection brackets it", "[hypotheses][.slow]") {
     const double t_ss = fig7_setup().t_steady;
-    const double fc = hy::calibrate_corner_for(kNoDobClaim, kDisturbanceSeed, 2, t_ss, 1e-9);
-    // two root finders of the same function: the bisection stops at 1e-9 relative in f, the
-    // regula falsi at 1e-9 relative in the error; the slope d log e / d log f is O(1): 1e-7
-    CHECK(fc == Approx(fig7_setup().corner_hz).epsilon(1e-7));
-    CHECK(nodob_error_for_corner(fc, t_ss, kDisturbanceSeed, 2) == Approx(kNoDobClaim).epsilon(1e-8));
+    const double fc = fig7_setup().corner_hz;
+    // the regula falsi stops at 1e-9 relative in the error (calibrate_corner's default)
+    CHECK(nodob_error_for_corner(fc, t_ss, kDisturbanceSeed, 2) == Approx(kNoDobClaim).epsilon(1e-9));
+    // a second route: 30 bisection steps in log f on a bracket of ±10 % around fc; the slope
+    // d log e / d log f is O(1), so both roots agree to ~1e-9 relative: 1e-7 leaves room
+    double a = std::log(0.9 * fc), b = std::log(1.1 * fc);
+    const double ea = nodob_error_for_corner(std::exp(a), t_ss) - kNoDobClaim;
+    REQUIRE((ea <= 0.0) != (nodob_error_for_corner(std::exp(b), t_ss) - kNoDobClaim <= 0.0));
+    for (int it = 0; it < 30; ++it) {
+        const double mid = 0.5 * (a + b);
+        ((nodob_error_for_corner(std::exp(mid), t_ss) - kNoDobClaim <= 0.0) == (ea <= 0.0) ? a : b) = mid;
+    }
+    CHECK(fc == Approx(std::exp(0.5 * (a + b))).epsilon(1e-7));
 }

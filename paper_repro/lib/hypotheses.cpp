@@ -180,38 +180,5 @@ CoefficientMatch q_coefficients_against_printed(const StateSpace& Qm) {
     return m;
 }
 
-double calibrate_corner_for(double target, std::uint64_t seed, int order, double t_from, double rel_tol, double f_lo,
-                            double f_hi, int n_scan) {
-    auto fn = [&](double logf) { return nodob_error_for_corner(std::exp(logf), t_from, seed, order) - target; };
-    double a = std::log(f_lo), fa = fn(a);
-    for (int i = 1; i <= n_scan; ++i) {
-        double b = std::log(f_lo) + (std::log(f_hi) - std::log(f_lo)) * i / n_scan;
-        double fb = fn(b);
-        if ((fa <= 0.0) != (fb <= 0.0)) {
-            // Illinois regula falsi: superlinear, keeps the bracket
-            int side = 0;
-            for (int it = 0; it < 60; ++it) {
-                const double c = (a * fb - b * fa) / (fb - fa);
-                const double fc = fn(c);
-                if (std::abs(fc) <= rel_tol * target) return std::exp(c);
-                if ((fc <= 0.0) == (fb <= 0.0)) {
-                    b = c;
-                    fb = fc;
-                    if (side == -1) fa *= 0.5;
-                    side = -1;
-                } else {
-                    a = c;
-                    fa = fc;
-                    if (side == 1) fb *= 0.5;
-                    side = 1;
-                }
-            }
-            throw NumericalFailure("calibrate_corner_for: regula falsi did not converge");
-        }
-        a = b;
-        fa = fb;
-    }
-    throw NumericalFailure("calibrate_corner_for: no corner in the scanned range gives the target error");
-}
 
 }  // namespace dobshape::paper::hypotheses

@@ -104,11 +104,4 @@ struct CoefficientMatch {
 /// \throws InvalidArgument unless SISO.
 CoefficientMatch q_coefficients_against_printed(const StateSpace& Q_minimal);
 
-/// Corner [Hz] for which nodob_error_for_corner() (time_study.hpp) equals target, for the given seed and order: a
-/// log-spaced scan of [f_lo, f_hi] (n_scan intervals), then the Illinois variant of regula
-/// falsi in log f on the first bracketing interval until |e − target| ≤ rel_tol · target.
-/// \throws NumericalFailure when no interval brackets the target or the iteration stalls.
-double calibrate_corner_for(double target, std::uint64_t seed, int order, double t_from, double rel_tol = 1e-6,
-                            double f_lo = 0.05, double f_hi = 200.0, int n_scan = 10);
-
 }  // namespace dobshape::paper::hypotheses

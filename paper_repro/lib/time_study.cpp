@@ -149,28 +149,37 @@ double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t see
     return max_tracking_error(simulate_case(loop, s), t_from);
 }
 
-double calibrate_corner(double target, double t_from, double f_lo, double f_hi) {
-    constexpr int scan = 24;
-    double a = std::log(f_lo), ea = nodob_error_for_corner(f_lo, t_from) - target;
-    for (int i = 1; i <= scan; ++i) {
-        double b = std::log(f_lo) + (std::log(f_hi) - std::log(f_lo)) * i / scan;
-        const double eb = nodob_error_for_corner(std::exp(b), t_from) - target;
-        if ((ea <= 0.0) != (eb <= 0.0)) {
-            // bisection in log f: 30 halvings of a log-interval < 0.5 leave < 1e-9 relative
-            for (int it = 0; it < 30; ++it) {
-                const double mid = 0.5 * (a + b);
-                const double em = nodob_error_for_corner(std::exp(mid), t_from) - target;
-                if ((em <= 0.0) == (ea <= 0.0)) {
-                    a = mid;
-                    ea = em;
+double calibrate_corner(double target, double t_from, std::uint64_t seed, int order, double rel_tol, double f_lo, double f_hi,
+                        int n_scan) {
+    if (!(target > 0.0) || !(rel_tol > 0.0) || !(f_lo > 0.0) || !(f_hi > f_lo) || n_scan < 1)
+        throw InvalidArgument("calibrate_corner: need target > 0, rel_tol > 0, 0 < f_lo < f_hi and n_scan >= 1");
+    auto fn = [&](double logf) { return nodob_error_for_corner(std::exp(logf), t_from, seed, order) - target; };
+    double a = std::log(f_lo), fa = fn(a);
+    for (int i = 1; i <= n_scan; ++i) {
+        double b = std::log(f_lo) + (std::log(f_hi) - std::log(f_lo)) * i / n_scan;
+        double fb = fn(b);
+        if ((fa <= 0.0) != (fb <= 0.0)) {
+            int side = 0;
+            for (int it = 0; it < 60; ++it) {
+                const double c = (a * fb - b * fa) / (fb - fa);
+                const double fc = fn(c);
+                if (std::abs(fc) <= rel_tol * target) return std::exp(c);
+                if ((fc <= 0.0) == (fb <= 0.0)) {
+                    b = c;
+                    fb = fc;
+                    if (side == -1) fa *= 0.5;
+                    side = -1;
                 } else {
-                    b = mid;
+                    a = c;
+                    fa = fc;
+                    if (side == 1) fb *= 0.5;
+                    side = 1;
                 }
             }
-            return std::exp(0.5 * (a + b));
+            throw NumericalFailure("calibrate_corner: regula falsi did not converge in 60 steps");
         }
         a = b;
-        ea = eb;
+        fa = fb;
     }
     throw NumericalFailure("calibrate_corner: no corner in the scanned range gives the target error");
 }

@@ -104,9 +104,13 @@ DisturbanceSpec disturbance_spec(double corner_hz, std::uint64_t seed = kDisturb
 double nodob_error_for_corner(double corner_hz, double t_from, std::uint64_t seed = kDisturbanceSeed, int order = 2);
 
 /// Calibration of the one unknown: the corner f_c [Hz] for which the no-DOB steady-state error
-/// equals `target` (13 nm, Sec. 4), by a log-spaced scan of [f_lo, f_hi] and bisection in log f
-/// on the first bracketing interval. \throws NumericalFailure when no interval brackets it.
-double calibrate_corner(double target, double t_from, double f_lo = 0.05, double f_hi = 200.0);
+/// (nodob_error_for_corner() with this seed and order) equals `target` (13 nm, Sec. 4): a
+/// log-spaced scan of [f_lo, f_hi] (n_scan intervals), then the Illinois variant of regula falsi
+/// in log f on the first bracketing interval (superlinear, and it keeps the bracket) until
+/// |e − target| ≤ rel_tol · target. Each evaluation is a 10 s simulation at 40 kHz.
+/// \throws NumericalFailure when no interval brackets the target or the iteration stalls.
+double calibrate_corner(double target, double t_from, std::uint64_t seed = kDisturbanceSeed, int order = 2,
+                        double rel_tol = 1e-9, double f_lo = 0.05, double f_hi = 200.0, int n_scan = 24);
 
 /// Horizon of the disturbance-free step used to find the steady state of Fig. 7(b) [s].
 inline constexpr double kSettleHorizon = 2.0;
