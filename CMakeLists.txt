@@ -52,6 +52,12 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 file(GLOB_RECURSE DOBSHAPE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
 add_library(dobshape STATIC ${DOBSHAPE_SOURCES})
 add_library(dobshape::dobshape ALIAS dobshape)
+# The figure style figures/style.gp, compiled in for `dobshape report` (its scripts must not need
+# the repository at run time), so that the paper figures and the report share one style file.
+file(READ ${CMAKE_SOURCE_DIR}/figures/style.gp DOBSHAPE_STYLE_GP)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/figures/style.gp)
+configure_file(${CMAKE_SOURCE_DIR}/src/io/figure_style.cpp.in ${CMAKE_BINARY_DIR}/generated/figure_style.cpp @ONLY)
+target_sources(dobshape PRIVATE ${CMAKE_BINARY_DIR}/generated/figure_style.cpp)
 # Headers as "synthesis/loop_shaping.hpp": src/ in the build tree, include/dobshape installed.
 target_include_directories(dobshape PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
                                            $<INSTALL_INTERFACE:include/dobshape>)

@@ -21,6 +21,7 @@
 #include "analysis/hinf_norm.hpp"
 #include "core/error.hpp"
 #include "core/io_error.hpp"
+#include "io/figure_style.hpp"
 #include "io/result_json.hpp"
 #include "linalg/dense.hpp"
 #include "lti/abscissa.hpp"
@@ -497,21 +498,13 @@ const std::vector<std::string>& report_file_names() {
 
 namespace {
 
-/// The shared look of the report's figures, as figures/style.gp gives the paper figures
-/// (pngcairo, enhanced text so that K_{∞} and G_s are typeset, light grid, boxed key).
+/// The look of the report's figures: the repository's figures/style.gp (figure_style_gp(),
+/// pngcairo 900 x 620, light grid, boxed key, line styles 1-5), with UTF-8 text and `d` the
+/// folder of the data files.
 std::string figure_style(const std::string& png, const std::string& dir) {
     return "set encoding utf8\n"
-           "set terminal pngcairo enhanced color font 'Sans,10' size 900,620 linewidth 1.5\n"
-           "set output " + gnuplot_quote(png) + "\n"
-           "set grid xtics ytics mxtics lc rgb '#d0d0d0' lw 0.7\n"
-           "set border 3 lw 1.0\nset tics nomirror out\n"
-           "set key box opaque samplen 3 spacing 1.1\n"
-           "set style line 1 lc rgb '#0b4f9c' lw 2 dt 1\n"
-           "set style line 2 lc rgb '#c0392b' lw 2 dt 2\n"
-           "set style line 3 lc rgb '#27ae60' lw 2 dt 4\n"
-           "set style line 4 lc rgb '#8e44ad' lw 2 dt 5\n"
-           "set style line 5 lc rgb '#7f7f7f' lw 1 dt 3\n"
-           "d = " + gnuplot_quote(dir) + "\n";
+           "data_dir = " + gnuplot_quote(dir) + "\n"
+           "out_file = " + gnuplot_quote(png) + "\n" + figure_style_gp() + "\nd = data_dir\n";
 }
 
 /// A frequency axis in Hz over the grid, with the Nyquist frequency marked when it is shown.
