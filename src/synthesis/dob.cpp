@@ -3,6 +3,7 @@
 #include <string>
 
 #include "linalg/dense.hpp"
+#include "lti/hidden_modes.hpp"
 #include "lti/interconnect.hpp"
 
 namespace dobshape {
@@ -45,7 +46,16 @@ StateSpace dob_controller(const StateSpace& G, const StateSpace& K_x, const Stat
     StateSpace ux = series(err, K_x);  // u_x = K_x (y − r)
     if (K_dob == nullptr) return ux;
     if (K_dob->nu() != ny || K_dob->ny() != nu) throw InvalidArgument("dob_controller: K_DOB has the wrong dimensions");
-    if (reading == Fig3Reading::InnerLoop) return parallel(ux, series(pick_y, *K_dob));  // u_x + K_DOB y
+    if (reading == Fig3Reading::InnerLoop) {
+        // u_x + K_DOB y, the two channels side by side: controllable from [r; y] whenever K_x and
+        // K_DOB are, but where both have an integrator the two integrators feed one output u,
+        // and the combination of them that u does not see is a hidden mode at s = 0 (z = 1):
+        // the map [r; y] → u = [−K_x, K_x + K_DOB] has a residue of rank rank[R_x, R_DOB] there,
+        // not rank R_x + rank R_DOB. Exactly those directions (the PBH null space at zero
+        // frequency) are removed; every other state is kept, and a realization without such a
+        // mode is returned untouched.
+        return remove_dc_hidden_modes(parallel(ux, series(pick_y, *K_dob))).sys;
+    }
     // Classical: u = (I − K_DOB G) u_x + K_DOB y, realized as u = u_x + K_DOB (y − G u_x) so that
     // K_DOB appears once. The expanded sum (I − K_DOB G) u_x + K_DOB y holds two copies of K_DOB;
     // with an integrating K_DOB (a weight pole at s = 0) the difference of the copies is a hidden

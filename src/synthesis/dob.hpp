@@ -39,6 +39,18 @@ enum class Fig3Reading { InnerLoop, Classical };
 
 /// The two-degree-of-freedom controller u = C [r; y] of Fig. 3 (positive feedback in y).
 /// Without DOB (K_dob == nullptr): u = K_x (y − r).
+///
+/// Realizations (continuous or discrete, as G): without DOB, K_x's own states. Reading (b):
+/// u = u_x + K_DOB (y − G u_x), one copy each of K_x, G and K_DOB (the expanded sum
+/// (I − K_DOB G) u_x + K_DOB y would hold two copies of K_DOB, whose difference is hidden).
+/// Reading (a): the two channels side by side, u = K_x (y − r) + K_DOB y, with the modes at
+/// zero frequency (s = 0, z = 1) that u does not see removed by remove_dc_hidden_modes(): when
+/// both K_x and K_DOB have an integrator, the map [r; y] → u = [−K_x, K_x + K_DOB] needs one
+/// integrator per independent direction of the summed residues, and the side-by-side form
+/// holds one per channel; the extra one would be a closed-loop pole at s = 0 in every loop.
+/// So the reading-(a) controller passes the PBH test at zero frequency (dc_pbh()); reading (b)
+/// is returned as built (with integrators in both channels the controller has a double pole
+/// at s = 0 from (I − K_DOB G) K_x, seen and reached, not a hidden one).
 StateSpace dob_controller(const StateSpace& G, const StateSpace& K_x, const StateSpace* K_dob, Fig3Reading reading);
 
 /// The closed loop of G with a controller from dob_controller(): inputs [r; d_out],
