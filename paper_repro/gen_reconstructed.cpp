@@ -235,11 +235,12 @@ int main(int argc, char** argv) {
             ctx.claims.add({id, src + "; Fig. 8", std::string("peak of the output sensitivity, Fig. 3 reading ") + rd, "dB",
                             4.0, v, 0.5, "'about 4dB' read as an integer: half a unit", Comparison::Within, "reconstructed",
                             "not met", note(va, 2) + " dB"});
-        // reading (a) with integral action in both channels: u = K_x (y - r) + K_DOB y puts two integrators
-        // in parallel behind one output; one combination of them is unobservable from u and sits at s = 0
-        // in every closed loop (driven by r), so (a) is not internally stable for this design.
+        // reading (a) with integral action in both channels: side by side, u = K_x (y - r) + K_DOB y would
+        // hold two integrators behind one output, one combination of them unobservable and at s = 0 in
+        // every closed loop; dob_controller() removes that combination (remove_dc_hidden_modes), so
+        // the box test sees the control law's own loop.
         for (auto [id, v, va, rd, expect] :
-             {std::tuple{"recon_rs_box_a", rec.box_a, asp.box_a, "(a) inner loop", "not met"},
+             {std::tuple{"recon_rs_box_a", rec.box_a, asp.box_a, "(a) inner loop", "met"},
               std::tuple{"recon_rs_box_b", rec.box_b, asp.box_b, "(b) classical (one copy of K_DOB)", "met"}})
             ctx.claims.add({id, src + "; Fig. 9",
                             std::string("max Re of the closed-loop poles over an 11x11 grid of wn +-15 %, zeta +-5 %, reading ") + rd,
@@ -249,9 +250,9 @@ int main(int argc, char** argv) {
                             Comparison::AtMost, "reconstructed", expect,
                             note(va, 4) + " rad/s (" + (va > 0.0 ? "unstable" : "stable") + " somewhere on the grid)" +
                                 (std::string(id) == "recon_rs_box_a"
-                                     ? std::string("; reading (a) with integrators in both channels: two integrators in parallel behind one "
-                                                   "output, one of their combinations unobservable at s = 0 (a mode of this realization: a minimal one "
-                                                   "needs one integrator)")
+                                     ? std::string("; reading (a) with integrators in both channels, realized with one integrator: the "
+                                                   "second one of the two channels side by side is unobservable at s = 0 and removed "
+                                                   "(dob_controller)")
                                      : std::string())});
 
         // ------------------------------------------------------------ Fig. 7 conditions (40 kHz)
@@ -288,7 +289,7 @@ int main(int argc, char** argv) {
                      e_rec_0 = max_tracking_error(s_rec_0, t_ss), e_asp_b = max_tracking_error(s_asp_b, t_ss),
                      e_asp_0 = max_tracking_error(s_asp_0, t_ss);
         double rho_rec = 0.0;
-        for (const SampledDataLoop* l : {&loop_rec_b, &loop_rec_0}) {  // (a): see recon_rs_box_a
+        for (const SampledDataLoop* l : {&loop_rec_a, &loop_rec_b, &loop_rec_0}) {
             const VectorXcd ev = dense::eigenvalues(l->closed_loop().A);
             for (Index i = 0; i < ev.size(); ++i) rho_rec = std::max(rho_rec, std::abs(ev[i]));
         }
@@ -391,7 +392,7 @@ int main(int argc, char** argv) {
                         "not met",
                         "reconstructed: (b) " + f(e_rec_b * 1e9) + " nm, (a) " + f(e_rec_a * 1e9) + " nm, without DOB " +
                             f(e_rec_0 * 1e9) + " nm; as printed: (b) " + f(e_asp_b * 1e9) + " nm, without DOB " +
-                            f(e_asp_0 * 1e9) + " nm; " + window + "; max |eig| of the reconstructed 40 kHz loops (b) and without DOB " +
+                            f(e_asp_0 * 1e9) + " nm; " + window + "; max |eig| of the reconstructed 40 kHz loops (a), (b) and without DOB " +
                             f(rho_rec, 9) + "; disturbance-free step offset after 2 s: reconstructed (b) " + f(off_rec_b * 1e9) +
                             " nm, without DOB " + f(off_rec_0 * 1e9) + " nm (integral action in both channels)"});
         const std::string strict_mu = "the paper states a strict bound (SSV below 1), no rounding involved";
