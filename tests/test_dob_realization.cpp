@@ -176,6 +176,11 @@ TEST_CASE("dob_controller, reading (a), seeded random factors with integrators: 
         Py << MatrixXd::Zero(m, m), MatrixXd::Identity(m, m);
         const StateSpace side = parallel(series(StateSpace::gain(E, Ts), Kx), series(StateSpace::gain(Py, Ts), Kd));
         CHECK(pbh_at(balance(side), l0).first < 1e3 * kMachineEps);
+        // dc_pbh() (the library's PBH test) agrees with the test's own on both realizations
+        CHECK(dc_pbh(side).observability < 1e3 * kMachineEps);
+        CHECK(dc_pbh(side).controllability > 1e-8);  // side by side: reached from [r; y]
+        CHECK(dc_pbh(Ca).observability > 1e-8);
+        CHECK(dc_pbh(Ca).controllability > 1e-8);
         // Against the factors' own responses, relative 1e-9: the removal is an orthogonal change of
         // basis, so the kept integrator moves off λ₀ by rounding, ~n·eps·‖A‖ ≈ 1e-12 (random
         // similarities of condition ~1e2); seen at ω that is a relative error ~1e-12/ω, measured
