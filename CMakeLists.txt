@@ -120,6 +120,14 @@ file(GLOB DOBSHAPE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c
 add_executable(dobshape_bench ${DOBSHAPE_BENCH_SOURCES})
 target_link_libraries(dobshape_bench PRIVATE dobshape_paper)
 target_compile_options(dobshape_bench PRIVATE ${DOBSHAPE_WARNINGS})
+# Optional: SLICOT's AB13MD as the timing reference of bench/bench_mu.cpp (Debian libslicot-dev).
+# Never needed by the library, the tests or the figures; without it the bench prints the
+# recorded reference instead.
+find_library(DOBSHAPE_SLICOT_LIB NAMES slicot)
+if(DOBSHAPE_SLICOT_LIB)
+    target_compile_definitions(dobshape_bench PRIVATE DOBSHAPE_HAVE_SLICOT=1)
+    target_link_libraries(dobshape_bench PRIVATE ${DOBSHAPE_SLICOT_LIB})
+endif()
 
 # --- command line tool ---------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)

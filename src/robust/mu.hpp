@@ -14,9 +14,14 @@
 ///    positive diagonal through exp), G Hermitian, and the maximum eigenvalue is smoothed by a
 ///    log-sum-exp at temperatures decreasing relative to the current λ_max and minimized by BFGS with analytic gradients
 ///    (dλ = vᴴ(dA − λ dD)v, vᴴDv = 1). No LMI solver: any (D, G) gives a valid bound, the
-///    optimization only decides how tight it is; the returned certificate is re-evaluated
-///    exactly. With G = 0 and every block treated as complex the same routine gives the
-///    complex D-scaling bound min σ̄(D^½ M D^-½), started from Osborne balancing.
+///    optimization only decides how tight it is. Everything is computed in the coordinates
+///    of D: H = M̃ᴴM̃ + j(G̃M̃ − M̃ᴴG̃) with M̃ = Lᴴ M L⁻ᴴ and the scaled G̃ = L⁻¹ G L⁻ᴴ as the
+///    parameters, so neither the search nor the rounding allowance sees cond(D) (a badly
+///    scaled D M D⁻¹ gives the same bound as M for cond(D) up to 1e10); the returned bound is
+///    the evaluation of the returned (D, G) by mu_upper_from_certificate's routine, and a
+///    certified bound of 0 stops the search (G stays finite). With G = 0 and every block
+///    treated as complex the same routine gives the complex D-scaling bound
+///    min σ̄(D^½ M D^-½), started from Osborne balancing.
 ///  - Lower bound: μ(M) = max over the unit ball of 𝚫 of the real spectral radius ρ_R(MΔ)
 ///    (Young–Doyle). Candidates come from the Young–Doyle power iteration on the alignment
 ///    conditions  M b = β a,  Mᴴ z = β w,  b = Q a,  z = Qᴴ w  (complex scalars: θ_i w_iᴴa_i ≥ 0;
@@ -48,8 +53,16 @@
 ///    2e-13 relative on the whole 1000-point grid (with and without DOB). It hands over to the scan when in
 ///    doubt (no real root, B ≈ 0 with A ≈ 0, y not real to 1e-8). The scan itself is made cheap
 ///    (small fixed-capacity matrices, candidates refined largest first, regula falsi with the
-///    Illinois step instead of bisection). With more than two real parameters the pairwise
-///    scan is a heuristic (a valid bound, not necessarily μ).
+///    Illinois step instead of bisection). Rank-one M (σ₂ ≤ 1e-13 σ₁), any structure: the
+///    closed form μ = min_x Σ_real |Re c_i + x Im c_i| + sqrt(1 + x²) Σ_complex |c_i|,
+///    c_i = b_iᴴa_i for M = a bᴴ (Young 1994; Chen, Fan, Nett 1994), exact, certified like the
+///    rest. Other mixed structures: the exhaustive search grids the real values and the
+///    relative phases of the complex blocks, scanning the common phase (all real: one value on
+///    each facet of the box) for crossings, then coordinate ascent; the grid is complete for
+///    up to two grid dimensions (e.g. three real scalars; two real, one complex; one real, two
+///    complex) and reaches brute force to its resolution (~1e-3 relative measured), above that
+///    it is thinned to a budget and is a heuristic, as are full blocks of size > 1 in a mixed
+///    structure (a valid bound, not necessarily μ).
 ///  - Sweeps: lower bounds at all frequencies first (warm-started), then the upper bounds,
 ///    warm-started from the previous frequency's (D, G) (the coarse smoothing levels are then
 ///    skipped) and stopped once upper − lower ≤ gap_tol·(peak lower) (the relative gap gap_tol
@@ -102,8 +115,9 @@ struct BlockStructure {
 };
 
 /// Upper-bound certificate: β = bound, with MᴴDM + j(GM − MᴴG) − β²D ≤ 0. β² includes a
-/// bound on the rounding error of forming the pencil (n eps ‖L⁻¹‖²(‖M‖²‖D‖ + 2‖G‖‖M‖), D = LLᴴ),
-/// so a certificate stays valid when D is ill conditioned.
+/// bound on the rounding error of evaluating the pencil in the coordinates of D (M̃ = Lᴴ M L⁻ᴴ,
+/// D = LLᴴ block Cholesky: ~ n eps κ² (‖M̃‖² + ‖G̃‖‖M̃‖), κ the conditioning inside a block of L,
+/// 1 for scalars of size 1), so a certificate stays valid, and tight, when D is ill conditioned.
 struct MuUpperBound {
     double bound = 0.0;
     MatrixXcd D;   ///< Hermitian positive definite, commutes with Δ
@@ -132,8 +146,9 @@ struct MuOptions {
     int power_starts = 3;       ///< cold starts (one fewer when warm-started)
     int certify_points = 12;    ///< intervals of the local crossing search per real parameter / per 2π of phase
     int boundary_points = 48;   ///< scan points per box edge / per 2π of phase (exhaustive scan)
-    /// run the exhaustive boundary scan at every call (ground truth; the default runs it only
-    /// when the power iteration does not converge to a certified value)
+    /// run the exhaustive search at every call (the reference search: exact to the scan/grid
+    /// resolution for the small structures named above, a heuristic beyond; the default runs a
+    /// coarser one only when the power iteration does not converge to a certified value)
     bool exhaustive_lower = false;
     /// mu_sweep only: stop the upper-bound optimization at a frequency once the bound is below
     /// upper_floor_rel × (the largest lower bound of the sweep); such points keep a valid but

@@ -487,26 +487,230 @@ struct LowerSearch {
         return clean && best.bound > 0.0;
     }
 
-    /// The exhaustive search (fallback and ground truth): the whole boundary of the box in
-    /// every pair of real parameters (exhaustive for two real blocks, up to the scan
-    /// resolution), then the phase of the complex blocks; two passes from the best so far.
-    void exhaustive(const CM& D0, int npts) {
+    /// Rank-one M = a bᴴ (σ₂ ≤ 1e-13 σ₁): det(I − MΔ) = 1 − Σ δ_i c_i with c_i = b_iᴴ a_i for
+    /// scalar blocks and |c_i| = ‖b_i‖‖a_i‖ for full blocks (Δ_i = δ_i b_i a_iᴴ/(‖b_i‖‖a_i‖)),
+    /// so μ = max{t real : t ∈ Σ δ_i c_i, δ in the unit ball}, the support of a convex set:
+    ///   μ = min_x  Σ_real |Re c_i + x Im c_i| + sqrt(1 + x²) Σ_complex |c_i|
+    /// (Young 1994; Chen, Fan, Nett 1994). The minimizer gives δ: real δ_i = sign(Re c_i + x Im c_i),
+    /// complex δ_i c_i = |c_i|(1 + jx)/sqrt(1 + x²); a real δ at a breakpoint of the piecewise-linear
+    /// part, or the phase of the largest complex block, then cancels the imaginary part left by
+    /// rounding. Certified like every other candidate (a real eigenvalue of MΔ_u). Returns false
+    /// when M is not of rank one or the construction fails (the general search then runs).
+    bool rank_one_exact() {
+        Eigen::JacobiSVD<CM> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        const auto& sv = svd.singularValues();
+        if (!(sv(0) > 0.0) || (n > 1 && sv(1) > 1e-13 * sv(0))) return false;
+        const CV a = sv(0) * svd.matrixU().col(0), b = svd.matrixV().col(0);
+        const std::size_t nb = s.blocks.size();
+        std::vector<cd> c(nb);
+        for (std::size_t i = 0; i < nb; ++i) {
+            const Index o = off[i], r = s.blocks[i].size;
+            c[i] = s.blocks[i].type == BlockType::ComplexFull ? cd(b.segment(o, r).norm() * a.segment(o, r).norm(), 0.0)
+                                                               : b.segment(o, r).dot(a.segment(o, r));
+        }
+        auto is_real = [&](std::size_t i) { return s.blocks[i].type == BlockType::RealScalar; };
+        double csum = 0.0, cmax = 0.0;
+        for (std::size_t i = 0; i < nb; ++i) {
+            cmax = std::max(cmax, std::abs(c[i]));
+            if (!is_real(i)) csum += std::abs(c[i]);
+        }
+        if (!(cmax > 0.0)) return false;
+        auto phi = [&](double x) {
+            double v = std::sqrt(1.0 + x * x) * csum;
+            for (std::size_t i = 0; i < nb; ++i)
+                if (is_real(i)) v += std::abs(c[i].real() + x * c[i].imag());
+            return v;
+        };
+        // convex in x: golden section in ψ = atan x (unimodal on a bounded interval), then the
+        // breakpoints (a piecewise-linear minimum sits at one)
+        double lo = -0.5 * M_PI + 1e-12, hi = 0.5 * M_PI - 1e-12;
+        const double gr = (std::sqrt(5.0) - 1.0) / 2.0;
+        for (int it = 0; it < 120; ++it) {
+            const double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
+            if (phi(std::tan(x1)) < phi(std::tan(x2))) hi = x2;
+            else lo = x1;
+        }
+        double xs = std::tan(0.5 * (lo + hi)), fs = phi(xs);
+        std::ptrdiff_t brk = -1;  // the real block whose breakpoint is the minimizer
+        for (std::size_t i = 0; i < nb; ++i)
+            if (is_real(i) && c[i].imag() != 0.0) {
+                const double xb = -c[i].real() / c[i].imag();
+                if (phi(xb) <= fs) {
+                    fs = phi(xb);
+                    xs = xb;
+                    brk = static_cast<std::ptrdiff_t>(i);
+                }
+            }
+        if (!s.has_complex() && brk < 0) {
+            // all real and no breakpoint: every c_i is real (x = 0)
+            xs = 0.0;
+        }
+        std::vector<cd> d(nb);
+        cd sum = 0.0;
+        for (std::size_t i = 0; i < nb; ++i) {
+            if (is_real(i)) {
+                const double v = c[i].real() + xs * c[i].imag();
+                d[i] = v >= 0.0 ? 1.0 : -1.0;
+            } else {
+                d[i] = std::abs(c[i]) > 0.0 ? std::abs(c[i]) * cd(1.0, xs) / std::sqrt(1.0 + xs * xs) / c[i] : cd(1.0, 0.0);
+            }
+            if (static_cast<std::ptrdiff_t>(i) != brk) sum += d[i] * c[i];
+        }
+        if (brk >= 0) {
+            const std::size_t k = static_cast<std::size_t>(brk);
+            d[k] = std::clamp(-sum.imag() / c[k].imag(), -1.0, 1.0);
+            sum += d[k] * c[k];
+        }
+        // the largest complex block's phase takes up what rounding left in Im Σ δ c
+        std::ptrdiff_t kc = -1;
+        for (std::size_t i = 0; i < nb; ++i)
+            if (!is_real(i) && (kc < 0 || std::abs(c[i]) > std::abs(c[static_cast<std::size_t>(kc)]))) kc = static_cast<std::ptrdiff_t>(i);
+        if (kc >= 0 && std::abs(c[static_cast<std::size_t>(kc)]) > 0.0) {
+            const std::size_t k = static_cast<std::size_t>(kc);
+            const cd rest = sum - d[k] * c[k];
+            const double sa = -rest.imag() / std::abs(c[k]);
+            if (std::abs(sa) <= 1.0) {
+                d[k] = std::polar(std::abs(c[k]), std::asin(sa)) / c[k];
+                sum = rest + d[k] * c[k];
+            }
+        }
+        if (!(sum.real() > 0.0)) return false;
+        CM Du = CM::Zero(n, n);
+        for (std::size_t i = 0; i < nb; ++i) {
+            const Index o = off[i], r = s.blocks[i].size;
+            if (s.blocks[i].type == BlockType::ComplexFull) {
+                const double na = a.segment(o, r).norm(), nbv = b.segment(o, r).norm();
+                if (na > 0.0 && nbv > 0.0) Du.block(o, o, r, r) = d[i] * (b.segment(o, r) * a.segment(o, r).adjoint()) / (na * nbv);
+            } else {
+                for (Index k = 0; k < r; ++k) Du(o + k, o + k) = d[i];
+            }
+        }
+        const CV e = eig(Du);
+        const cd lam = e(nearest(e, sum));
+        if (!(std::abs(lam.imag()) <= 1e-10 * std::abs(lam)) || !(std::abs(lam - sum) <= 1e-8 * std::abs(sum))) return false;
+        const double before = best.bound;
+        accept(Du, cd(lam.real(), 0.0));
+        return best.bound > before;
+    }
+
+    /// Grid search over Q = diag(q_i I, e^{jφ_k} C_k) (Young, Newlin, Doyle: μ = max ρ_R(QM) over
+    /// real q_i ∈ [−1, 1] and unit-modulus phases): with complex blocks, a crossing scan of the
+    /// common phase φ for every point of a grid over the real values and the relative phases;
+    /// without, a scan of one real value on each facet q_i = 1 of the box (Q and −Q give the
+    /// same ρ_R, and the maximum is on the boundary) over a grid of the others. C_k is I for a
+    /// complex scalar, and for a full block of size > 1 the direction of the block in \p D0
+    /// (a heuristic: full blocks are not searched). ngrid points per grid dimension, nscan
+    /// intervals per scan.
+    void grid_search(const CM& D0, int ngrid, int nscan) {
+        std::vector<std::size_t> rb, cb;
+        for (std::size_t i = 0; i < s.blocks.size(); ++i)
+            (s.blocks[i].type == BlockType::RealScalar ? rb : cb).push_back(i);
+        CM Cdir = CM::Zero(n, n);  // unit complex directions
+        for (std::size_t i : cb) {
+            const Index o = off[i], r = s.blocks[i].size;
+            if (s.blocks[i].type == BlockType::ComplexFull && r > 1) {
+                const double nd = Eigen::JacobiSVD<CM>(CM(D0.block(o, o, r, r))).singularValues()(0);
+                if (nd > 0.0) Cdir.block(o, o, r, r) = D0.block(o, o, r, r) / nd;
+                else Cdir.block(o, o, r, r).setIdentity();
+            } else {
+                for (Index k = 0; k < r; ++k) Cdir(o + k, o + k) = 1.0;
+            }
+        }
+        const std::size_t k = rb.size(), p = cb.size();
+        std::vector<double> val;  // the grid coordinates, reals first then relative phases
+        auto build = [&](double scan, std::size_t facet, std::size_t scan_real) {
+            CM D = CM::Zero(n, n);
+            std::size_t gi = 0;
+            for (std::size_t a = 0; a < k; ++a) {
+                double q;
+                if (p == 0 && a == facet) q = 1.0;
+                else if (p == 0 && a == scan_real) q = scan;
+                else q = val[gi++];
+                const Index o = off[rb[a]], r = s.blocks[rb[a]].size;
+                for (Index t = 0; t < r; ++t) D(o + t, o + t) = q;
+            }
+            for (std::size_t a = 0; a < p; ++a) {
+                const double ph = (p > 0 ? scan : 0.0) + (a == 0 ? 0.0 : val[gi++]);
+                const Index o = off[cb[a]], r = s.blocks[cb[a]].size;
+                D.block(o, o, r, r) = std::polar(1.0, ph) * Cdir.block(o, o, r, r);
+            }
+            return D;
+        };
+        const std::size_t gdim = p > 0 ? k + p - 1 : (k >= 2 ? k - 2 : 0);
+        std::vector<int> cnt(gdim, 0);
+        auto coord = [&](std::size_t dimi, int c) {
+            const bool real_dim = dimi < (p > 0 ? k : k - 2);
+            const double den = std::max(ngrid - 1, 1);
+            return real_dim ? -1.0 + 2.0 * c / den : 2.0 * M_PI * c / std::max(ngrid, 1);
+        };
+        const std::size_t nfacets = p > 0 ? 1 : k;
+        for (std::size_t f = 0; f < nfacets; ++f) {
+            const std::size_t scan_real = p > 0 ? 0 : (f == 0 ? 1 : 0);
+            std::fill(cnt.begin(), cnt.end(), 0);
+            while (true) {
+                val.assign(gdim, 0.0);
+                for (std::size_t d = 0; d < gdim; ++d) val[d] = coord(d, cnt[d]);
+                if (k == 0) {
+                    // all complex: ρ(QM) is attained at a real eigenvalue after a common rotation
+                    const CM D = build(0.0, 0, 0);
+                    const CV e = eig(D);
+                    Index im = 0;
+                    for (Index i = 1; i < e.size(); ++i)
+                        if (std::abs(e(i)) > std::abs(e(im))) im = i;
+                    if (std::abs(e(im)) > 0.0) accept(D, e(im));
+                } else if (p > 0) {
+                    crossings([&](double ph) { return build(ph, 0, 0); }, 0.0, 2.0 * M_PI, nscan);
+                } else {
+                    crossings([&](double t) { return build(t, f, scan_real); }, -1.0, 1.0, nscan);
+                }
+                std::size_t d = 0;
+                while (d < gdim && ++cnt[d] >= ngrid) cnt[d++] = 0;
+                if (d == gdim) break;
+            }
+        }
+    }
+
+    /// The exhaustive search (fallback, and with MuOptions::exhaustive_lower the reference search). Two real blocks and nothing else: the
+    /// whole boundary of the box (exhaustive up to the scan resolution). Otherwise grid_search()
+    /// (the grid is complete for up to two grid dimensions, i.e. real values + complex phases
+    /// ≤ 3, at full resolution; above, the grid is thinned to a budget of 2e5 eigenproblems
+    /// (2e4 for the default fallback) and the search is a heuristic; beyond even 2 points per
+    /// dimension only the local searches run), then coordinate-wise crossing searches from the best
+    /// point (up to 12 passes while they gain, 2 in the default fallback). \p full: the resolution of MuOptions::boundary_points; otherwise a
+    /// quarter of it (the default fallback).
+    void exhaustive(const CM& D0, int npts, bool full) {
         std::vector<std::size_t> rb;
         for (std::size_t i = 0; i < s.blocks.size(); ++i)
             if (s.blocks[i].type == BlockType::RealScalar) rb.push_back(i);
-        if (rb.size() < 2) {
-            certify_local(D0, npts);  // one real block: exact (real eigenvalues of M), or a phase scan
-            return;
-        }
-        if (s.has_complex()) phase_scan(D0, npts);
-        CM base = D0;
-        for (int pass = 0; pass < 2; ++pass) {
+        if (rb.size() == 2 && !s.has_complex()) {
+            CM base = D0;
             for (std::size_t a = 0; a < rb.size(); ++a)
                 for (std::size_t b = a + 1; b < rb.size(); ++b) pair_boundary(base, rb[a], rb[b], npts);
-            if (best.bound <= 0.0 || (rb.size() == 2 && !s.has_complex())) break;
-            base = CM(best.Delta * best.bound);
-            if (!s.has_complex()) base = base.real().template cast<cd>();
-            if (s.has_complex()) phase_scan(base, npts);
+            return;
+        }
+        if (rb.size() == 1 && !s.has_complex()) {
+            certify_local(D0, npts);  // one real block alone: the real eigenvalues of M, exact
+            return;
+        }
+        // the former search first (phase of the complex blocks, box boundary in every pair of
+        // real parameters, from D0); the grid below can only add to it
+        if (s.has_complex()) phase_scan(D0, npts);
+        for (std::size_t a = 0; a < rb.size(); ++a)
+            for (std::size_t b = a + 1; b < rb.size(); ++b) pair_boundary(D0, rb[a], rb[b], npts);
+        const std::size_t p = s.blocks.size() - rb.size();
+        const std::size_t gdim = p > 0 ? rb.size() + p - 1 : rb.size() - 2;
+        int ngrid = full ? npts : std::max(4, npts / 4);
+        // eigenproblems allowed: 2e5 for the requested search, 2e4 for the default fallback
+        const double budget = (full ? 2e5 : 2e4) / (2.0 * npts) / (p > 0 ? 1.0 : static_cast<double>(rb.size()));
+        auto pts = [&](int g) { return std::pow(static_cast<double>(g), static_cast<double>(gdim)); };
+        while (gdim > 0 && ngrid > 2 && pts(ngrid) > budget) --ngrid;
+        if (pts(ngrid) <= budget) grid_search(D0, ngrid, 2 * npts);
+        else if (s.has_complex()) phase_scan(D0, npts);  // too many dimensions for a grid: local searches only
+        // coordinate-wise ascent on the set of real eigenvalues: passes while they gain
+        for (int pass = 0; pass < (full ? 12 : 2) && best.bound > 0.0; ++pass) {
+            const double before = best.bound;
+            certify_local(CM(best.Delta * best.bound), npts);
+            if (!(best.bound > before * (1.0 + 1e-13))) break;
         }
     }
 };
@@ -514,9 +718,14 @@ struct LowerSearch {
 template <class CM>
 MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, const MuLowerBound* warm) {
     LowerSearch<CM> L(M, s);
+    const Index n = s.dim();
+    // rank one: the closed form, exact
+    if (L.rank_one_exact()) {
+        L.best.converged = true;
+        return L.best;
+    }
     using Power = typename LowerSearch<CM>::Power;
     using CV = typename LowerSearch<CM>::CV;
-    const Index n = s.dim();
     std::mt19937 rng(o.seed);
     std::vector<Power> starts;
     if (warm && warm->power_b.size() == n && warm->power_z.size() == n) starts.push_back(L.warm_start(*warm));
@@ -549,7 +758,8 @@ MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOpt
     if (!agree) exact = L.two_real_exact();
     L.best.exact_polynomial = exact;
     L.best.fallback = o.exhaustive_lower || (!agree && !exact);
-    if (L.best.fallback) L.exhaustive(L.best.bound > 0.0 ? CM(L.best.Delta * L.best.bound) : D_last, o.boundary_points);
+    if (L.best.fallback)
+        L.exhaustive(L.best.bound > 0.0 ? CM(L.best.Delta * L.best.bound) : D_last, o.boundary_points, o.exhaustive_lower);
     L.best.converged = agree;
     L.best.iterations = iters;
     if (keep) {

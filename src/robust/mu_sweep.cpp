@@ -20,7 +20,18 @@ using namespace mu_detail;
 MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o) {
     MuBounds b;
     b.lower = mu_lower(M, s, o);
-    b.upper_complex = mu_upper_complex(M, s, o);
+    check_matrix(M, s, "mu_bounds");
+    if (!s.has_real()) {
+        // all complex: the mixed bound is the complex D bound; solve it once, stopped at the
+        // gap to the lower bound
+        b.upper = upper_impl(M, s, false, o, nullptr, b.lower.bound);
+        b.upper_complex = b.upper;
+        return b;
+    }
+    // the complex D bound stops at the gap as well (μ_C ≥ μ ≥ lower, so reaching the lower
+    // bound means the mixed one has nothing left to gain), then warm-starts the mixed bound
+    b.upper_complex = upper_impl(M, s.complexified(), false, o, nullptr, b.lower.bound);
+    b.upper_complex.G = MatrixXcd::Zero(s.dim(), s.dim());
     b.upper = mu_upper_mixed(M, s, o, &b.upper_complex, b.lower.bound);
     return b;
 }

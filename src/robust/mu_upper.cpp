@@ -20,6 +20,21 @@ using namespace mu_detail;
 // ---------------------------------------------------------------------------------------
 namespace {
 
+/// The rounding allowance of a certificate evaluated in scaled coordinates (see
+/// certified_lambda): with M̃ = Lᴴ M L⁻ᴴ, G̃ = L⁻¹ G L⁻ᴴ (block diagonal L: every entry of M̃
+/// is formed from one block row of Lᴴ, one block of M and one block column of L⁻ᴴ, so its
+/// error is γ κ_i κ_j |M̃_ij| with κ_b = ‖L_b‖_F ‖L_b⁻¹‖_F, the conditioning *inside* a block
+/// (1 for a scalar of size 1), never cond(D)); the Hermitian eigenproblem is backward stable
+/// (c n eps ‖H‖). Returned: a bound on |λ_max(H) − λ_max(Ĥ)| to first order in eps, with a
+/// safety factor 4 on the Higham constants γ_k = k eps.
+inline double scaled_allowance(double n, double kappa, double mt, double gt, double hn, double fnorm) {
+    const double g = 4.0 * (n + 2.0) * kEps * kappa * kappa;  // relative error of M̃, G̃ entries
+    const double em = g * mt, eg = g * gt;
+    const double form = 4.0 * n * kEps * (mt * mt + 2.0 * gt * mt);  // forming Ĥ from M̃, G̃
+    const double eig = 4.0 * n * kEps * hn;                            // Hermitian eigensolver
+    return 2.0 * mt * em + em * em + 2.0 * gt * em + 2.0 * eg * mt + 2.0 * eg * em + mt * mt * fnorm + form + eig;
+}
+
 template <class CM>
 struct ScalingProblem {
     using RV = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, CM::MaxRowsAtCompileTime, 1>;
@@ -38,30 +53,35 @@ struct ScalingProblem {
         }
     }
 
-    void unpack(const VectorXd& th, CM& L, CM& G) const {
+    /// θ → (L, G̃): D = LLᴴ (block lower triangular, positive diagonal through exp) and the
+    /// *scaled* G̃ = L⁻¹ G L⁻ᴴ, so that every parameter is of the size of the scaled problem
+    /// whatever cond(D) is.
+    void unpack(const VectorXd& th, CM& L, CM& Gt) const {
         L.setZero(n, n);
-        G.setZero(n, n);
+        Gt.setZero(n, n);
         Index k = 0;
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             const Block& b = s.blocks[bi];
             const Index o = off[bi], r = b.size;
             if (is_scalar_type(b.type)) {
-                for (Index a = 0; a < r; ++a) L(o + a, o + a) = std::exp(th(k++));
+                // |log l| ≤ 150: D spans at most 1e±130, so the normalized certificate neither
+                // underflows nor overflows (the search is flat beyond)
+                for (Index a = 0; a < r; ++a) L(o + a, o + a) = std::exp(std::clamp(th(k++), -150.0, 150.0));
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
                         L(o + a, o + c) = cd(th(k), th(k + 1));
                         k += 2;
                     }
             } else {
-                const double e = std::exp(th(k++));
+                const double e = std::exp(std::clamp(th(k++), -150.0, 150.0));
                 for (Index a = 0; a < r; ++a) L(o + a, o + a) = e;
             }
             if (use_g && b.type == BlockType::RealScalar) {
-                for (Index a = 0; a < r; ++a) G(o + a, o + a) = th(k++);
+                for (Index a = 0; a < r; ++a) Gt(o + a, o + a) = th(k++);
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
-                        G(o + a, o + c) = cd(th(k), th(k + 1));
-                        G(o + c, o + a) = std::conj(G(o + a, o + c));
+                        Gt(o + a, o + c) = cd(th(k), th(k + 1));
+                        Gt(o + c, o + a) = std::conj(Gt(o + a, o + c));
                         k += 2;
                     }
             }
@@ -75,10 +95,11 @@ struct ScalingProblem {
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             const Block& b = s.blocks[bi];
             const Index o = off[bi], r = b.size;
+            MatrixXcd Lb;
             if (is_scalar_type(b.type)) {
                 Eigen::LLT<MatrixXcd> llt(D.block(o, o, r, r));
                 if (llt.info() != Eigen::Success) return false;
-                const MatrixXcd Lb = llt.matrixL();
+                Lb = llt.matrixL();
                 for (Index a = 0; a < r; ++a) th(k++) = std::log(Lb(a, a).real());
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
@@ -91,34 +112,55 @@ struct ScalingProblem {
                 th(k++) = 0.5 * std::log(d);
             }
             if (use_g && b.type == BlockType::RealScalar) {
-                for (Index a = 0; a < r; ++a) th(k++) = G.size() ? G(o + a, o + a).real() : 0.0;
+                MatrixXcd Gt = MatrixXcd::Zero(r, r);
+                if (G.size()) {
+                    const MatrixXcd Ti = Lb.triangularView<Eigen::Lower>().solve(MatrixXcd::Identity(r, r));
+                    Gt = Ti * G.block(o, o, r, r) * Ti.adjoint();
+                }
+                for (Index a = 0; a < r; ++a) th(k++) = Gt(a, a).real();
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
-                        th(k++) = G.size() ? G(o + a, o + c).real() : 0.0;
-                        th(k++) = G.size() ? G(o + a, o + c).imag() : 0.0;
+                        th(k++) = Gt(a, c).real();
+                        th(k++) = Gt(a, c).imag();
                     }
             }
         }
         return th.allFinite();
     }
 
-    /// Smoothed λ_max (temperature tau) and its gradient; exact λ_max in lam_max.
-    double eval(const VectorXd& th, double tau, VectorXd* grad, double& lam_max) const {
-        CM L, G;
-        unpack(th, L, G);
-        const CM D = L * L.adjoint();
-        CM A = M.adjoint() * D * M;
-        if (use_g) A += kJ * (G * M - M.adjoint() * G);
-        const CM Linv = L.template triangularView<Eigen::Lower>().solve(CM::Identity(n, n));
-        CM H = Linv * A * Linv.adjoint();
+    /// max over the blocks of ‖L_b‖_F ‖L_b⁻¹‖_F (see scaled_allowance)
+    double block_kappa(const CM& L, const CM& T) const {
+        double k = 1.0;
+        for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
+            const Index o = off[bi], r = s.blocks[bi].size;
+            k = std::max(k, L.block(o, o, r, r).norm() * T.block(o, o, r, r).norm());
+        }
+        return k;
+    }
+
+    /// Smoothed λ_max (temperature tau) and its gradient; the exact λ_max of the computed
+    /// scaled matrix H = M̃ᴴM̃ + j(G̃M̃ − M̃ᴴG̃) in lam_max, and in lam_cert λ_max plus its rounding
+    /// allowance (a valid bound on the λ_max of the exact pencil).
+    double eval(const VectorXd& th, double tau, VectorXd* grad, double& lam_max, double* lam_cert = nullptr) const {
+        CM L, Gt;
+        unpack(th, L, Gt);
+        const CM T = L.template triangularView<Eigen::Lower>().solve(CM::Identity(n, n));
+        const CM Mt = L.adjoint() * M * T.adjoint();
+        CM H = Mt.adjoint() * Mt;
+        if (use_g) H += kJ * (Gt * Mt - Mt.adjoint() * Gt);
         H = 0.5 * (H + H.adjoint()).eval();
         lam_max = std::numeric_limits<double>::infinity();
+        if (lam_cert) *lam_cert = lam_max;
         // a trial step of the line search may overflow exp(): reject it (the step is halved)
         if (!H.allFinite()) return lam_max;
         Eigen::SelfAdjointEigenSolver<CM> es(H, grad ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
         if (es.info() != Eigen::Success) throw NumericalFailure("mu upper bound: Hermitian eigensolver failed");
         const RV& lam = es.eigenvalues();
         lam_max = lam(n - 1);
+        if (lam_cert) {
+            const double kap = block_kappa(L, T);
+            *lam_cert = lam_max + scaled_allowance(static_cast<double>(n), kap, Mt.norm(), Gt.norm(), H.norm(), 0.0);
+        }
         RV w(n);
         double sw = 0.0;  // summed by hand: GCC flags a vectorized sum of a bounded vector
         for (Index i = 0; i < n; ++i) {
@@ -128,37 +170,42 @@ struct ScalingProblem {
         for (Index i = 0; i < n; ++i) w(i) /= sw;
         const double f = lam_max + tau * std::log(sw);
         if (!grad) return f;
-        const CM V = Linv.adjoint() * es.eigenvectors();
-        const CM MV = M * V;
+        // dλ_i = 2 Re tr(dLᴴ X), X_b = L_b⁻ᴴ Σ w_i (p_b r_bᴴ − u_b s_bᴴ) with p = M̃u, g = G̃u,
+        // r = p − j g, s = M̃ᴴ r (from dM̃ = E M̃ − M̃ E, E = dLᴴ L⁻ᴴ); and for G̃:
+        // dλ_i = −2 Im tr(dG̃ p uᴴ)
+        const CM& U = es.eigenvectors();
+        const CM P = Mt * U;
+        const CM R = use_g ? CM(P - kJ * (Gt * U)) : P;
+        const CM S = Mt.adjoint() * R;
         grad->setZero(nparam);
         Index k = 0;
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             const Block& b = s.blocks[bi];
             const Index o = off[bi], r = b.size;
-            CM P = CM::Zero(r, r), Gam = CM::Zero(r, r);
+            CM W = CM::Zero(r, r), Y = CM::Zero(r, r);
             for (Index i = 0; i < n; ++i) {
                 if (w(i) < 1e-300) continue;
-                const CV p = MV.col(i).segment(o, r), q = V.col(i).segment(o, r);
-                P += w(i) * (p * p.adjoint() - lam(i) * q * q.adjoint());
-                if (use_g && b.type == BlockType::RealScalar) Gam += w(i) * kJ * (p * q.adjoint() - q * p.adjoint());
+                const CV p = P.col(i).segment(o, r), u = U.col(i).segment(o, r);
+                W += w(i) * (p * R.col(i).segment(o, r).adjoint() - u * S.col(i).segment(o, r).adjoint());
+                if (use_g && b.type == BlockType::RealScalar) Y += w(i) * (p * u.adjoint());
             }
-            const CM Y = 2.0 * P * L.block(o, o, r, r);
+            const CM X = T.block(o, o, r, r).adjoint() * W;
             if (is_scalar_type(b.type)) {
-                for (Index a = 0; a < r; ++a) (*grad)(k++) = Y(a, a).real() * L(o + a, o + a).real();
+                for (Index a = 0; a < r; ++a) (*grad)(k++) = 2.0 * X(a, a).real() * L(o + a, o + a).real();
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
-                        (*grad)(k++) = Y(a, c).real();
-                        (*grad)(k++) = Y(a, c).imag();
+                        (*grad)(k++) = 2.0 * X(a, c).real();
+                        (*grad)(k++) = 2.0 * X(a, c).imag();
                     }
             } else {
-                (*grad)(k++) = Y.trace().real() * L(o, o).real();
+                (*grad)(k++) = 2.0 * X.trace().real() * L(o, o).real();
             }
             if (use_g && b.type == BlockType::RealScalar) {
-                for (Index a = 0; a < r; ++a) (*grad)(k++) = Gam(a, a).real();
+                for (Index a = 0; a < r; ++a) (*grad)(k++) = -2.0 * Y(a, a).imag();
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
-                        (*grad)(k++) = 2.0 * Gam(c, a).real();
-                        (*grad)(k++) = -2.0 * Gam(c, a).imag();
+                        (*grad)(k++) = -2.0 * (Y(c, a) + Y(a, c)).imag();
+                        (*grad)(k++) = -2.0 * (Y(c, a) - Y(a, c)).real();
                     }
             }
         }
@@ -166,15 +213,37 @@ struct ScalingProblem {
     }
 };
 
-/// A bound on the rounding error of λ_max(L⁻¹(MᴴDM + j(GM − MᴴG))L⁻ᴴ), D = LLᴴ: the Hermitian
-/// eigenproblem is backward stable, the forming of H costs ~ n eps ‖L⁻¹‖² (‖M‖²‖D‖ + 2‖G‖‖M‖).
-/// Added to λ_max so a certificate stays valid when D is ill conditioned (tiny real μ).
-template <class CM>
-double pencil_rounding(const CM& M, const CM& L, const CM& G) {
-    const Index n = M.rows();
-    const CM Linv = L.template triangularView<Eigen::Lower>().solve(CM::Identity(n, n));
-    const double li = Linv.norm(), mn = M.norm(), dn = (L * L.adjoint()).norm();
-    return 4.0 * static_cast<double>(n) * kEps * li * li * (mn * mn * dn + 2.0 * G.norm() * mn);
+/// β² certified by (D, G) for M (structure already checked): the pencil is evaluated in the
+/// coordinates of D itself, H = M̃ᴴ(I + F)M̃ + j(G̃M̃ − M̃ᴴG̃) ≤ β²(I + F) with L the block
+/// Cholesky factor of D, T = L⁻¹, M̃ = Lᴴ M Tᴴ, G̃ = T G Tᴴ and F = T D Tᴴ − I (a congruence by
+/// T, exact whatever T is), so the rounding allowance is that of the scaled problem
+/// (scaled_allowance) and does not grow with cond(D). Returns +inf if D is not positive definite.
+double certificate_beta2(const MatrixXcd& M, const BlockStructure& s, const MatrixXcd& D, const MatrixXcd& G) {
+    const Index n = s.dim();
+    const auto off = offsets(s);
+    MatrixXcd L = MatrixXcd::Zero(n, n), T = MatrixXcd::Zero(n, n);
+    double kap = 1.0;
+    for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
+        const Index o = off[bi], r = s.blocks[bi].size;
+        Eigen::LLT<MatrixXcd> llt(0.5 * (D.block(o, o, r, r) + D.block(o, o, r, r).adjoint()));
+        if (llt.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+        L.block(o, o, r, r) = llt.matrixL();
+        T.block(o, o, r, r) = llt.matrixL().solve(MatrixXcd::Identity(r, r));
+        if (!T.block(o, o, r, r).allFinite()) return std::numeric_limits<double>::infinity();
+        kap = std::max(kap, L.block(o, o, r, r).norm() * T.block(o, o, r, r).norm());
+    }
+    const MatrixXcd Mt = L.adjoint() * M * T.adjoint();
+    const MatrixXcd Gt = T * G * T.adjoint();
+    // F: the computed T D Tᴴ − I plus the rounding of forming it (γ κ², entry by entry of a block)
+    const double fn = (T * D * T.adjoint() - MatrixXcd::Identity(n, n)).norm() + 4.0 * (n + 2.0) * kEps * kap * kap;
+    if (!(fn < 0.5) || !Mt.allFinite() || !Gt.allFinite()) return std::numeric_limits<double>::infinity();
+    MatrixXcd H = Mt.adjoint() * Mt + kJ * (Gt * Mt - Mt.adjoint() * Gt);
+    H = 0.5 * (H + H.adjoint()).eval();
+    const double lam = Eigen::SelfAdjointEigenSolver<MatrixXcd>(H, Eigen::EigenvaluesOnly).eigenvalues()(n - 1);
+    const double mt = Mt.norm();
+    const double num = lam + scaled_allowance(static_cast<double>(n), kap, mt, Gt.norm(), H.norm(), fn);
+    // H ≤ β²(I + F) holds if λ_max(Ĥ) + allowance ≤ β²(1 − ‖F‖)
+    return num > 0.0 ? num / (1.0 - fn) : num / (1.0 + fn);
 }
 
 /// Osborne balancing start: diagonal D on the finest groups the structure allows.
@@ -204,7 +273,7 @@ VectorXd osborne_start(const ScalingProblem<CM>& P) {
                 al += m2(i, j) / d2(j);
                 be += m2(j, i) * d2(j);
             }
-            if (al > 1e-300 && be > 1e-300) d2(i) = std::clamp(std::sqrt(be / al), 1e-12, 1e12);
+            if (al > 1e-300 && be > 1e-300) d2(i) = std::clamp(std::sqrt(be / al), 1e-150, 1e150);
         }
         d2 /= d2(0);
     }
@@ -221,15 +290,12 @@ template <class CM>
 double minimize_scalings(const ScalingProblem<CM>& P, VectorXd& th, const MuOptions& o, double stop_lam, int& iters,
                          bool warm_started) {
     // the best point is judged by λ_max plus its rounding bound (a valid certificate), so the
-    // search cannot drift into a numerically singular D that only looks better
-    auto certified = [&P](const VectorXd& x, double lam) {
-        CM Lx, Gx;
-        P.unpack(x, Lx, Gx);
-        return lam + pencil_rounding<CM>(P.M, Lx, Gx);
-    };
-    double best_lam;
-    P.eval(th, 1.0, nullptr, best_lam);
-    best_lam = certified(th, best_lam);
+    // search cannot drift into a numerically singular D that only looks better. The bound
+    // cannot go below 0: once the certified λ_max is ≤ 0 the search stops (otherwise G grows
+    // without limit on problems with μ = 0, e.g. an imaginary scalar with a real block)
+    stop_lam = std::max(stop_lam, 0.0);
+    double best_lam, lam_dummy;
+    P.eval(th, 1.0, nullptr, lam_dummy, &best_lam);
     VectorXd best = th;
     const Index np = P.nparam;
     VectorXd g(np), gn(np), p(np), thn(np), sv(np), yv(np), hy(np);
@@ -255,11 +321,11 @@ double minimize_scalings(const ScalingProblem<CM>& P, VectorXd& th, const MuOpti
                 p = -g;
             }
             const double gp = g.dot(p);
-            double t = 1.0, fn = 0.0, lamn = 0.0;
+            double t = 1.0, fn = 0.0, lamn = 0.0, certn = 0.0;
             bool ok = false;
             for (int ls = 0; ls < 40; ++ls) {
                 thn = th + t * p;
-                fn = P.eval(thn, tau, &gn, lamn);
+                fn = P.eval(thn, tau, &gn, lamn, &certn);
                 if (std::isfinite(fn) && fn <= f + 1e-4 * t * gp) {
                     ok = true;
                     break;
@@ -282,16 +348,15 @@ double minimize_scalings(const ScalingProblem<CM>& P, VectorXd& th, const MuOpti
             th = thn;
             f = fn;
             g = gn;
-            if (lamn < best_lam) {
-                const double cl = certified(th, lamn);
-                if (cl < best_lam) {
-                    best_lam = cl;
-                    best = th;
-                }
+            if (certn < best_lam) {
+                best_lam = certn;
+                best = th;
             }
             if (best_lam <= stop_lam) break;
-            stall = (df <= 1e-12 * std::max(1.0, std::abs(f))) ? stall + 1 : 0;
-            if (stall >= 3 || g.lpNorm<Eigen::Infinity>() < 1e-12) break;
+            // relative to the objective (λ_max is O(1) at the start but may be far below 1 at the end)
+            const double fs = std::max(std::abs(f), 1e-300);
+            stall = (df <= 1e-12 * fs) ? stall + 1 : 0;
+            if (stall >= 3 || g.lpNorm<Eigen::Infinity>() < 1e-12 * fs) break;
         }
     }
     th = best;
@@ -303,15 +368,25 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
                           const MuUpperBound* warm, double lower_known) {
     const Index n = s.dim();
     MuUpperBound r;
-    const double sc = Eigen::JacobiSVD<CM>(CM(M)).singularValues()(0);
+    double sc = Eigen::JacobiSVD<CM>(CM(M)).singularValues()(0);
     if (sc == 0.0) {
         r.D = MatrixXcd::Identity(n, n);
         r.G = MatrixXcd::Zero(n, n);
         return r;
     }
+    // normalize by σ̄ of the Osborne-balanced matrix (not σ̄(M), which can exceed μ by cond(D)
+    // on a badly scaled M): λ_max is then O(1) at the start whatever the scaling of M
+    VectorXd th;
+    {
+        const CM M1 = M / sc;
+        const ScalingProblem<CM> P1(M1, s, use_g);
+        th = osborne_start(P1);
+        double l1;
+        P1.eval(th, 1.0, nullptr, l1);
+        if (std::isfinite(l1) && l1 > 0.0) sc *= std::sqrt(l1);
+    }
     const CM Mn = M / sc;
     const ScalingProblem<CM> P(Mn, s, use_g);
-    VectorXd th = osborne_start(P);
     bool warm_used = false;
     double lam0;
     P.eval(th, 1.0, nullptr, lam0);
@@ -328,6 +403,7 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
             }
         }
     }
+    const VectorXd th_start = th;
     const double lk = lower_known / sc;
     const double stop = lower_known > 0.0 ? lk * lk * (1.0 + o.gap_tol) * (1.0 + o.gap_tol) : -1e300;
     int iters = 0;
@@ -338,14 +414,26 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
         lam = minimize_scalings(P, th, o, stop, iters, warm_used);
         if (!(lam < before - 1e-3 * std::abs(before))) break;
     }
-    CM L, G;
-    P.unpack(th, L, G);
-    // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
-    const CM D = L * L.adjoint();
-    const double dmax = D.diagonal().real().maxCoeff();
-    r.D = MatrixXcd(D) / dmax;
-    r.G = sc * MatrixXcd(G) / dmax;
-    r.bound = sc * std::sqrt(std::max(lam, 0.0));
+    auto certificate = [&](const VectorXd& x) {
+        CM L, Gt;
+        P.unpack(x, L, Gt);
+        // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
+        const CM D = L * L.adjoint();
+        const CM G = L * Gt * L.adjoint();
+        const double dmax = D.diagonal().real().maxCoeff();
+        r.D = MatrixXcd(D) / dmax;
+        r.G = sc * MatrixXcd(G) / dmax;
+        r.D = 0.5 * (r.D + r.D.adjoint()).eval();
+        r.G = 0.5 * (r.G + r.G.adjoint()).eval();
+        // the bound is the independent evaluation of the returned certificate (the same
+        // routine as mu_upper_from_certificate), not the optimizer's value
+        return certificate_beta2(M, s, r.D, r.G);
+    };
+    double b2 = certificate(th);
+    // a D that the evaluation cannot factor (numerically singular): the start certificate
+    if (!std::isfinite(b2)) b2 = certificate(th_start);
+    if (!std::isfinite(b2)) throw NumericalFailure("mu upper bound: the scalings found do not give a finite certificate");
+    r.bound = std::sqrt(std::max(b2, 0.0));
     r.lmi_max_eig = sc * sc * (lam - std::max(lam, 0.0));
     r.iterations = iters;
     return r;
@@ -397,15 +485,9 @@ double mu_upper_from_certificate(const MatrixXcd& M, const BlockStructure& s, co
         if (b.type != BlockType::RealScalar && G.block(o, o, r, r).norm() > tol)
             throw InvalidArgument("mu_upper_from_certificate: G must vanish on complex blocks");
     }
-    Eigen::LLT<MatrixXcd> llt(0.5 * (D + D.adjoint()));
-    if (llt.info() != Eigen::Success) throw InvalidArgument("mu_upper_from_certificate: D is not positive definite");
-    const MatrixXcd A = M.adjoint() * D * M + kJ * (G * M - M.adjoint() * G);
-    const MatrixXcd Linv = llt.matrixL().solve(MatrixXcd::Identity(n, n));
-    MatrixXcd H = Linv * A * Linv.adjoint();
-    H = 0.5 * (H + H.adjoint()).eval();
-    const double lam = Eigen::SelfAdjointEigenSolver<MatrixXcd>(H, Eigen::EigenvaluesOnly).eigenvalues()(n - 1);
-    const MatrixXcd L = llt.matrixL();
-    return std::sqrt(std::max(lam + pencil_rounding(M, L, G), 0.0));
+    const double b2 = certificate_beta2(M, s, D, G);
+    if (!std::isfinite(b2)) throw InvalidArgument("mu_upper_from_certificate: D is not positive definite");
+    return std::sqrt(std::max(b2, 0.0));
 }
 
 }  // namespace dobshape
