@@ -70,6 +70,10 @@
 ///    complex D bound likewise stops at the gap to a certified lower bound of the complexified
 ///    problem (power iteration certified by rotating Δ; on the Fig. 9 sweep it converges at
 ///    ~27 % of the frequencies, elsewhere the phase-scan fallback gives the same value to 1e-15).
+///    Every grid local maximum of the upper bound is then refined by golden section (see
+///    mu_sweep). Guards: every returned upper certificate is re-verified by an independent
+///    route (mu_upper_certificate_check) and lower ≤ upper is checked at every frequency;
+///    either failure throws instead of returning a bound that is not certified.
 /// Usage:
 /// \code
 /// BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
@@ -175,11 +179,25 @@ MuUpperBound mu_upper_complex(const MatrixXcd& M, const BlockStructure& s, const
 MuLowerBound mu_lower(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {},
                       const MuLowerBound* warm = nullptr);
 /// All three at one frequency (lower first, so the upper optimization can stop at the gap).
+/// \throws NumericalFailure if the lower bound exceeds an upper bound (1e-8 relative plus
+///         10 σ_min(I − MΔ) of the lower certificate: both are certified, so this is a bug).
 MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {});
 
 /// Re-evaluates an upper certificate: the smallest β with MᴴDM + j(GM − MᴴG) ≤ β²D.
 /// \throws InvalidArgument if D is not positive definite or the blocks do not commute.
 double mu_upper_from_certificate(const MatrixXcd& M, const BlockStructure& s, const MatrixXcd& D, const MatrixXcd& G);
+
+/// The independent check of an upper certificate at a given β, by another route than
+/// mu_upper_from_certificate (Young's σ̄ form of the Fan–Tits–Doyle condition, with the
+/// symmetric square root S = D^½ by eigendecomposition, X̂ = S M S⁻¹, Ĝ = S⁻¹ G S⁻¹ and a
+/// singular value): σ̄((X̂ − jĜ)(β²I + Ĝ²)^-½) ≤ 1 ⟺ MᴴDM + j(GM − MᴴG) ≤ β²D. Returns
+/// (σ̄ − 1) divided by its rounding allowance (~ 64 (n + 4) eps cond(D block) ‖X̂ − jĜ‖ ‖(β²I + Ĝ²)^-½‖):
+/// ≤ 1 means that β is verified, +inf that D is not positive definite. Every bound returned by
+/// mu_upper_mixed, mu_upper_complex, mu_bounds and mu_sweep has passed it (or the call throws
+/// NumericalFailure: a certificate that does not verify is refused, never returned).
+/// \throws InvalidArgument on dimensions or unless β > 0 is finite.
+double mu_upper_certificate_check(const MatrixXcd& M, const BlockStructure& s, const MatrixXcd& D, const MatrixXcd& G,
+                                  double beta);
 
 /// Frequency grid: n_base log points in [10^lo, 10^hi] plus, around every pole of \p sys with
 /// damping below \p damping_threshold, n_mode points spread over ± 30 half-bandwidths
@@ -194,9 +212,15 @@ struct MuSweep {
     double w_peak_upper = 0.0, w_peak_lower = 0.0;
 };
 
-/// Bounds at every grid frequency of M(jω), then golden-section refinement of the upper and
-/// lower peaks between the neighbours of the best grid points (refined points are appended
-/// and the result re-sorted).
+/// Bounds at every grid frequency of M(jω), then golden-section refinement between the
+/// neighbours of EVERY grid local maximum of the upper bound (real-parameter μ can have
+/// several spikes narrower than the grid spacing, and the highest need not sit beside the
+/// largest grid value) and of the largest grid lower bound (refined points are appended and
+/// the result re-sorted). The peak is the largest value over the grid and the refined
+/// points: a spike with no local maximum of the grid beside it can still be missed, which
+/// is what a brute-force margin (rs_margin_bruteforce) checks independently.
+/// \throws NumericalFailure when an upper certificate does not verify
+///         (mu_upper_certificate_check) or a lower bound exceeds an upper bound.
 MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector<double>& w, const MuOptions& o = {});
 
 /// Brute-force robust-stability margin for real parameters: the largest k such that

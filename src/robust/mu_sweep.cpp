@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numeric>
+#include <string>
 #include <vector>
 
 #include "analysis/freqresp.hpp"
@@ -17,6 +18,27 @@ using namespace mu_detail;
 // ---------------------------------------------------------------------------------------
 // Bounds at one frequency and the frequency sweep
 // ---------------------------------------------------------------------------------------
+namespace {
+
+/// lower ≤ upper or refuse: both bounds are certified (a destabilizing Δ, a verified (D, G)),
+/// so a lower bound above an upper bound is a bug, never rounding. Allowed: 1e-8 relative
+/// (eigenvalue computations of the size of M, ~1e3 eps each) plus 10 σ_min(I − MΔ) of the
+/// lower certificate (its residual: Δ is destabilizing to that relative accuracy, ≤ ~4e-9 on
+/// the Fig. 9 polynomial path).
+void check_bracket(const MuBounds& b, double w) {
+    const double tol = 1e-8 + 10.0 * b.lower.sigma_min;
+    auto bad = [&](const MuUpperBound& u, const char* name) {
+        if (b.lower.bound > u.bound * (1.0 + tol))
+            throw NumericalFailure(std::string("mu bounds: lower bound ") + std::to_string(b.lower.bound) + " above the " +
+                                   name + " upper bound " + std::to_string(u.bound) +
+                                   (w >= 0.0 ? " at w = " + std::to_string(w) : std::string()) + "; refused");
+    };
+    bad(b.upper, "mixed");
+    bad(b.upper_complex, "complex");
+}
+
+}  // namespace
+
 MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o) {
     MuBounds b;
     b.lower = mu_lower(M, s, o);
@@ -26,6 +48,7 @@ MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions&
         // gap to the lower bound
         b.upper = upper_impl(M, s, false, o, nullptr, b.lower.bound);
         b.upper_complex = b.upper;
+        check_bracket(b, -1.0);
         return b;
     }
     // the complex D bound stops at the gap as well (μ_C ≥ μ ≥ lower, so reaching the lower
@@ -33,6 +56,7 @@ MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions&
     b.upper_complex = upper_impl(M, s.complexified(), false, o, nullptr, b.lower.bound);
     b.upper_complex.G = MatrixXcd::Zero(s.dim(), s.dim());
     b.upper = mu_upper_mixed(M, s, o, &b.upper_complex, b.lower.bound);
+    check_bracket(b, -1.0);
     return b;
 }
 
@@ -59,7 +83,7 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
     // (power iteration, certified by rotating Δ), warm-started along the sweep as well
     const BlockStructure sc = s.complexified();
     MuLowerBound lc_prev;
-    auto upper_at = [&](const MatrixXcd& Mk, MuBounds& b, const MuBounds* prev) {
+    auto upper_at = [&](const MatrixXcd& Mk, double wk, MuBounds& b, const MuBounds* prev) {
         // stop once upper − lower ≤ gap_tol · (the sweep's peak lower bound): relative gap
         // gap_tol at the peak, the same absolute accuracy elsewhere
         const double target = std::max((b.lower.bound + o.gap_tol * peak_lower) / (1.0 + o.gap_tol), floor);
@@ -84,23 +108,28 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
             MuUpperBound alt = mu_upper_mixed(Mk, s, o, &b.upper_complex, target);
             if (alt.bound < b.upper.bound) b.upper = std::move(alt);
         }
+        check_bracket(b, wk);
     };
-    for (std::size_t k = 0; k < w.size(); ++k) upper_at(Mw[k], r.bounds[k], k > 0 ? &r.bounds[k - 1] : nullptr);
-    // golden-section refinement of the two peaks between the neighbours of the best grid points
-    auto refine = [&](bool upper) {
-        std::size_t ib = 0;
-        for (std::size_t i = 1; i < r.w.size(); ++i) {
-            const double vi = upper ? r.bounds[i].upper.bound : r.bounds[i].lower.bound;
-            const double vb = upper ? r.bounds[ib].upper.bound : r.bounds[ib].lower.bound;
-            if (vi > vb) ib = i;
-        }
-        const double a0 = std::log(r.w[ib > 0 ? ib - 1 : ib]), b0 = std::log(r.w[std::min(ib + 1, r.w.size() - 1)]);
+    for (std::size_t k = 0; k < w.size(); ++k) upper_at(Mw[k], w[k], r.bounds[k], k > 0 ? &r.bounds[k - 1] : nullptr);
+    // Golden-section refinement between the neighbours of a grid point. The upper bound is
+    // refined at EVERY local maximum of the grid, not only at the largest: with real
+    // parameters μ(M(jω)) can have several spikes narrower than the grid spacing (a perturbed
+    // lightly damped mode crossing the axis), and a grid value tells nothing of the height
+    // of the spike next to it. On the reconstructed Fig. 9 design the grid point beside the
+    // highest spike (0.9404, half-width ~0.1 rad/s) reads 0.061 and the largest grid value
+    // (0.065) sits beside a lower spike (0.630): refining only the largest grid value
+    // returned 0.630, below 1/k_max = 0.9403 of the brute-force margin. The lower bound is
+    // refined at its largest grid value (it is certified wherever it is evaluated, and every
+    // refined point carries a lower bound as well).
+    const std::size_t n_grid = r.w.size();
+    auto refine_at = [&](std::size_t ib, bool upper) {
+        const double a0 = std::log(r.w[ib > 0 ? ib - 1 : ib]), b0 = std::log(r.w[std::min(ib + 1, n_grid - 1)]);
         if (!(b0 > a0) || r.w[ib] == 0.0) return;
         const MuBounds neighbour = r.bounds[ib];
         auto val = [&](double lw, MuBounds& out) {
             const MatrixXcd Mk = fr.at(std::exp(lw));
             out.lower = mu_lower(Mk, s, o, &neighbour.lower);
-            upper_at(Mk, out, &neighbour);
+            upper_at(Mk, std::exp(lw), out, &neighbour);
             return upper ? out.upper.bound : out.lower.bound;
         };
         const double g = (std::sqrt(5.0) - 1.0) / 2.0;
@@ -125,8 +154,20 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
             r.bounds.push_back(bestb);
         }
     };
-    refine(true);
-    refine(false);
+    // grid local maxima of the upper bound (≥ both neighbours, > at least one; the ends count
+    // against their one neighbour)
+    for (std::size_t i = 0; i < n_grid; ++i) {
+        const double v = r.bounds[i].upper.bound;
+        const double vl = i > 0 ? r.bounds[i - 1].upper.bound : -1.0;
+        const double vr = i + 1 < n_grid ? r.bounds[i + 1].upper.bound : -1.0;
+        if (n_grid > 1 && v >= vl && v >= vr && (v > vl || v > vr)) refine_at(i, true);
+    }
+    {
+        std::size_t ib = 0;
+        for (std::size_t i = 1; i < n_grid; ++i)
+            if (r.bounds[i].lower.bound > r.bounds[ib].lower.bound) ib = i;
+        refine_at(ib, false);
+    }
     std::vector<std::size_t> idx(r.w.size());
     std::iota(idx.begin(), idx.end(), std::size_t{0});
     std::sort(idx.begin(), idx.end(), [&](std::size_t x, std::size_t y) { return r.w[x] < r.w[y]; });

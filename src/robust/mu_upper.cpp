@@ -434,6 +434,19 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
     if (!std::isfinite(b2)) b2 = certificate(th_start);
     if (!std::isfinite(b2)) throw NumericalFailure("mu upper bound: the scalings found do not give a finite certificate");
     r.bound = std::sqrt(std::max(b2, 0.0));
+    {
+        // the guard: the returned certificate is verified by the independent route of
+        // mu_upper_certificate_check (at the bound, or for a bound 0 at 1e-12 σ̄(M) — the bound 0 is
+        // then verified to that absolute resolution); a certificate that does not verify is
+        // refused, never returned
+        const double sm = Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0);
+        const double beta = std::max(r.bound, 1e-12 * sm);
+        const double v = mu_upper_certificate_check(M, s, r.D, r.G, beta);
+        if (!(v <= 1.0))
+            throw NumericalFailure("mu upper bound: the certificate of the bound " + std::to_string(r.bound) +
+                                   " does not verify by the independent sigma-max test (excess " + std::to_string(v) +
+                                   " allowances); refused");
+    }
     r.lmi_max_eig = sc * sc * (lam - std::max(lam, 0.0));
     r.iterations = iters;
     return r;
@@ -488,6 +501,52 @@ double mu_upper_from_certificate(const MatrixXcd& M, const BlockStructure& s, co
     const double b2 = certificate_beta2(M, s, D, G);
     if (!std::isfinite(b2)) throw InvalidArgument("mu_upper_from_certificate: D is not positive definite");
     return std::sqrt(std::max(b2, 0.0));
+}
+
+// The independent check of a returned certificate (the guard of upper_impl): the
+// Fan–Tits–Doyle condition in Young's σ̄ form, by another route than certificate_beta2
+// (symmetric square root by an eigendecomposition instead of a Cholesky factor, a singular
+// value instead of a Hermitian eigenvalue, G entering through (β²I + Ĝ²)^-½): with S = D^½
+// (block by block), X̂ = S M S⁻¹ and Ĝ = S⁻¹ G S⁻¹,
+//   MᴴDM + j(GM − MᴴG) ≤ β²D  ⟺  X̂ᴴX̂ + j(ĜX̂ − X̂ᴴĜ) ≤ β²I  ⟺  σ̄((X̂ − jĜ)(β²I + Ĝ²)^-½) ≤ 1
+// (expand (X̂ − jĜ)ᴴ(X̂ − jĜ) = X̂ᴴX̂ + j(ĜX̂ − X̂ᴴĜ) + Ĝ²). Returns σ̄ − 1 relative to its
+// rounding allowance: ≤ 1 means verified. The allowance: the entries of X̂, Ĝ carry a relative
+// error ~ (n + 4) eps κ² with κ = √cond of a block of D (1 for scalars of size 1); the
+// eigendecompositions and the SVD are backward stable (~ n eps of the norms involved);
+// 64 covers the constants, the whole scaled by ‖X̂ − jĜ‖‖(β²I + Ĝ²)^-½‖ ≥ σ̄.
+double mu_upper_certificate_check(const MatrixXcd& M, const BlockStructure& s, const MatrixXcd& D, const MatrixXcd& G,
+                                  double beta) {
+    check_matrix(M, s, "mu_upper_certificate_check");
+    const Index n = s.dim();
+    if (D.rows() != n || D.cols() != n || G.rows() != n || G.cols() != n)
+        throw InvalidArgument("mu_upper_certificate_check: D and G must be n x n");
+    if (!(beta > 0.0) || !std::isfinite(beta)) throw InvalidArgument("mu_upper_certificate_check: beta must be > 0 and finite");
+    const auto off = offsets(s);
+    MatrixXcd S = MatrixXcd::Zero(n, n), Si = MatrixXcd::Zero(n, n);
+    double kap2 = 1.0;
+    for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
+        const Index o = off[bi], r = s.blocks[bi].size;
+        Eigen::SelfAdjointEigenSolver<MatrixXcd> es(0.5 * (D.block(o, o, r, r) + D.block(o, o, r, r).adjoint()));
+        const VectorXd& l = es.eigenvalues();
+        if (es.info() != Eigen::Success || !(l(0) > 0.0)) return std::numeric_limits<double>::infinity();
+        const MatrixXcd& V = es.eigenvectors();
+        S.block(o, o, r, r) = V * l.cwiseSqrt().asDiagonal() * V.adjoint();
+        Si.block(o, o, r, r) = V * l.cwiseSqrt().cwiseInverse().asDiagonal() * V.adjoint();
+        kap2 = std::max(kap2, l(r - 1) / l(0));
+    }
+    const MatrixXcd X = S * M * Si;
+    MatrixXcd Gh = Si * G * Si;
+    Gh = 0.5 * (Gh + Gh.adjoint()).eval();
+    Eigen::SelfAdjointEigenSolver<MatrixXcd> eg(Gh);
+    if (eg.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+    const VectorXd w = (eg.eigenvalues().array().square() + beta * beta).rsqrt().matrix();
+    const MatrixXcd R = eg.eigenvectors() * w.asDiagonal() * eg.eigenvectors().adjoint();  // (β²I + Ĝ²)^-½
+    const MatrixXcd Y = (X - kJ * Gh) * R;
+    if (!Y.allFinite()) return std::numeric_limits<double>::infinity();
+    const double sv = Eigen::JacobiSVD<MatrixXcd>(Y).singularValues()(0);
+    const double scale = (X - kJ * Gh).norm() * w.maxCoeff();
+    const double allowance = 64.0 * (n + 4.0) * kEps * kap2 * std::max(scale, 1.0);
+    return (sv - 1.0) / allowance;
 }
 
 }  // namespace dobshape
