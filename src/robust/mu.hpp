@@ -70,7 +70,7 @@
 ///    complex D bound likewise stops at the gap to a certified lower bound of the complexified
 ///    problem (power iteration certified by rotating Δ; on the Fig. 9 sweep it converges at
 ///    ~27 % of the frequencies, elsewhere the phase-scan fallback gives the same value to 1e-15).
-///    Every grid local maximum of the upper bound is then refined by golden section (see
+///    The grid local maxima of the upper bound are then refined by golden section (see
 ///    mu_sweep). Guards: every returned upper certificate is re-verified by an independent
 ///    route (mu_upper_certificate_check) and lower ≤ upper is checked at every frequency;
 ///    either failure throws instead of returning a bound that is not certified.
@@ -213,10 +213,12 @@ struct MuSweep {
 };
 
 /// Bounds at every grid frequency of M(jω), then golden-section refinement between the
-/// neighbours of EVERY grid local maximum of the upper bound (real-parameter μ can have
-/// several spikes narrower than the grid spacing, and the highest need not sit beside the
-/// largest grid value) and of the largest grid lower bound (refined points are appended and
-/// the result re-sorted). The peak is the largest value over the grid and the refined
+/// neighbours of the largest grid upper bound, of every other grid local maximum of the upper
+/// bound (real-parameter μ can have several spikes narrower than the grid spacing, and the
+/// highest need not sit beside the largest grid value) except those below the floor
+/// (upper_floor_rel) or rising above their lower neighbour by no more than the stopping gap
+/// gap_tol·(peak lower), and of the largest grid lower bound (refined points are appended
+/// and the result re-sorted). The peak is the largest value over the grid and the refined
 /// points: a spike with no local maximum of the grid beside it can still be missed, which
 /// is what a brute-force margin (rs_margin_bruteforce) checks independently.
 /// \throws NumericalFailure when an upper certificate does not verify

@@ -112,7 +112,7 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
     };
     for (std::size_t k = 0; k < w.size(); ++k) upper_at(Mw[k], w[k], r.bounds[k], k > 0 ? &r.bounds[k - 1] : nullptr);
     // Golden-section refinement between the neighbours of a grid point. The upper bound is
-    // refined at EVERY local maximum of the grid, not only at the largest: with real
+    // refined at the grid's local maxima (below), not only at the largest: with real
     // parameters μ(M(jω)) can have several spikes narrower than the grid spacing (a perturbed
     // lightly damped mode crossing the axis), and a grid value tells nothing of the height
     // of the spike next to it. On the reconstructed Fig. 9 design the grid point beside the
@@ -154,13 +154,22 @@ MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector
             r.bounds.push_back(bestb);
         }
     };
-    // grid local maxima of the upper bound (≥ both neighbours, > at least one; the ends count
-    // against their one neighbour)
+    // grid local maxima of the upper bound (≥ both neighbours; the ends count against their
+    // one neighbour), and the largest grid value always. Not refined: points below the floor
+    // (upper_floor_rel: not minimized, their local maxima are the stopping rule's) and maxima
+    // that rise above the lower neighbour by no more than the stopping gap gap_tol·(peak lower)
+    // (the accuracy the bounds were computed to: noise of the stopping rule on a flat stretch;
+    // a spike beside a grid point lifts it far more, 0.061 against 0.049 and 0.058 above)
+    const double noise = o.gap_tol * peak_lower;
+    std::size_t i_max = 0;
+    for (std::size_t i = 1; i < n_grid; ++i)
+        if (r.bounds[i].upper.bound > r.bounds[i_max].upper.bound) i_max = i;
     for (std::size_t i = 0; i < n_grid; ++i) {
         const double v = r.bounds[i].upper.bound;
         const double vl = i > 0 ? r.bounds[i - 1].upper.bound : -1.0;
         const double vr = i + 1 < n_grid ? r.bounds[i + 1].upper.bound : -1.0;
-        if (n_grid > 1 && v >= vl && v >= vr && (v > vl || v > vr)) refine_at(i, true);
+        const bool local = v >= vl && v >= vr && v - std::min(vl, vr) > noise;
+        if (n_grid > 1 && (i == i_max || (v > floor && local))) refine_at(i, true);
     }
     {
         std::size_t ib = 0;
