@@ -14,9 +14,14 @@
 ///    positive diagonal through exp), G Hermitian, and the maximum eigenvalue is smoothed by a
 ///    log-sum-exp at temperatures decreasing relative to the current λ_max and minimized by BFGS with analytic gradients
 ///    (dλ = vᴴ(dA − λ dD)v, vᴴDv = 1). No LMI solver: any (D, G) gives a valid bound, the
-///    optimization only decides how tight it is; the returned certificate is re-evaluated
-///    exactly. With G = 0 and every block treated as complex the same routine gives the
-///    complex D-scaling bound min σ̄(D^½ M D^-½), started from Osborne balancing.
+///    optimization only decides how tight it is. Everything is computed in the coordinates
+///    of D: H = M̃ᴴM̃ + j(G̃M̃ − M̃ᴴG̃) with M̃ = Lᴴ M L⁻ᴴ and the scaled G̃ = L⁻¹ G L⁻ᴴ as the
+///    parameters, so neither the search nor the rounding allowance sees cond(D) (a badly
+///    scaled D M D⁻¹ gives the same bound as M for cond(D) up to 1e10); the returned bound is
+///    the evaluation of the returned (D, G) by mu_upper_from_certificate's routine, and a
+///    certified bound of 0 stops the search (G stays finite). With G = 0 and every block
+///    treated as complex the same routine gives the complex D-scaling bound
+///    min σ̄(D^½ M D^-½), started from Osborne balancing.
 ///  - Lower bound: μ(M) = max over the unit ball of 𝚫 of the real spectral radius ρ_R(MΔ)
 ///    (Young–Doyle). Candidates come from the Young–Doyle power iteration on the alignment
 ///    conditions  M b = β a,  Mᴴ z = β w,  b = Q a,  z = Qᴴ w  (complex scalars: θ_i w_iᴴa_i ≥ 0;
@@ -48,8 +53,16 @@
 ///    2e-13 relative on the whole 1000-point grid (with and without DOB). It hands over to the scan when in
 ///    doubt (no real root, B ≈ 0 with A ≈ 0, y not real to 1e-8). The scan itself is made cheap
 ///    (small fixed-capacity matrices, candidates refined largest first, regula falsi with the
-///    Illinois step instead of bisection). With more than two real parameters the pairwise
-///    scan is a heuristic (a valid bound, not necessarily μ).
+///    Illinois step instead of bisection). Rank-one M (σ₂ ≤ 1e-13 σ₁), any structure: the
+///    closed form μ = min_x Σ_real |Re c_i + x Im c_i| + sqrt(1 + x²) Σ_complex |c_i|,
+///    c_i = b_iᴴa_i for M = a bᴴ (Young 1994; Chen, Fan, Nett 1994), exact, certified like the
+///    rest. Other mixed structures: the exhaustive search grids the real values and the
+///    relative phases of the complex blocks, scanning the common phase (all real: one value on
+///    each facet of the box) for crossings, then coordinate ascent; the grid is complete for
+///    up to two grid dimensions (e.g. three real scalars; two real, one complex; one real, two
+///    complex) and reaches brute force to its resolution (~1e-3 relative measured), above that
+///    it is thinned to a budget and is a heuristic, as are full blocks of size > 1 in a mixed
+///    structure (a valid bound, not necessarily μ).
 ///  - Sweeps: lower bounds at all frequencies first (warm-started), then the upper bounds,
 ///    warm-started from the previous frequency's (D, G) (the coarse smoothing levels are then
 ///    skipped) and stopped once upper − lower ≤ gap_tol·(peak lower) (the relative gap gap_tol
@@ -57,6 +70,10 @@
 ///    complex D bound likewise stops at the gap to a certified lower bound of the complexified
 ///    problem (power iteration certified by rotating Δ; on the Fig. 9 sweep it converges at
 ///    ~27 % of the frequencies, elsewhere the phase-scan fallback gives the same value to 1e-15).
+///    The grid local maxima of the upper bound are then refined by golden section (see
+///    mu_sweep). Guards: every returned upper certificate is re-verified by an independent
+///    route (mu_upper_certificate_check) and lower ≤ upper is checked at every frequency;
+///    either failure throws instead of returning a bound that is not certified.
 /// Usage:
 /// \code
 /// BlockStructure s{{{BlockType::RealScalar, 2}, {BlockType::RealScalar, 1}}};
@@ -102,8 +119,9 @@ struct BlockStructure {
 };
 
 /// Upper-bound certificate: β = bound, with MᴴDM + j(GM − MᴴG) − β²D ≤ 0. β² includes a
-/// bound on the rounding error of forming the pencil (n eps ‖L⁻¹‖²(‖M‖²‖D‖ + 2‖G‖‖M‖), D = LLᴴ),
-/// so a certificate stays valid when D is ill conditioned.
+/// bound on the rounding error of evaluating the pencil in the coordinates of D (M̃ = Lᴴ M L⁻ᴴ,
+/// D = LLᴴ block Cholesky: ~ n eps κ² (‖M̃‖² + ‖G̃‖‖M̃‖), κ the conditioning inside a block of L,
+/// 1 for scalars of size 1), so a certificate stays valid, and tight, when D is ill conditioned.
 struct MuUpperBound {
     double bound = 0.0;
     MatrixXcd D;   ///< Hermitian positive definite, commutes with Δ
@@ -132,8 +150,9 @@ struct MuOptions {
     int power_starts = 3;       ///< cold starts (one fewer when warm-started)
     int certify_points = 12;    ///< intervals of the local crossing search per real parameter / per 2π of phase
     int boundary_points = 48;   ///< scan points per box edge / per 2π of phase (exhaustive scan)
-    /// run the exhaustive boundary scan at every call (ground truth; the default runs it only
-    /// when the power iteration does not converge to a certified value)
+    /// run the exhaustive search at every call (the reference search: exact to the scan/grid
+    /// resolution for the small structures named above, a heuristic beyond; the default runs a
+    /// coarser one only when the power iteration does not converge to a certified value)
     bool exhaustive_lower = false;
     /// mu_sweep only: stop the upper-bound optimization at a frequency once the bound is below
     /// upper_floor_rel × (the largest lower bound of the sweep); such points keep a valid but
@@ -160,11 +179,25 @@ MuUpperBound mu_upper_complex(const MatrixXcd& M, const BlockStructure& s, const
 MuLowerBound mu_lower(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {},
                       const MuLowerBound* warm = nullptr);
 /// All three at one frequency (lower first, so the upper optimization can stop at the gap).
+/// \throws NumericalFailure if the lower bound exceeds an upper bound (1e-8 relative plus
+///         10 σ_min(I − MΔ) of the lower certificate: both are certified, so this is a bug).
 MuBounds mu_bounds(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o = {});
 
 /// Re-evaluates an upper certificate: the smallest β with MᴴDM + j(GM − MᴴG) ≤ β²D.
 /// \throws InvalidArgument if D is not positive definite or the blocks do not commute.
 double mu_upper_from_certificate(const MatrixXcd& M, const BlockStructure& s, const MatrixXcd& D, const MatrixXcd& G);
+
+/// The independent check of an upper certificate at a given β, by another route than
+/// mu_upper_from_certificate (Young's σ̄ form of the Fan–Tits–Doyle condition, with the
+/// symmetric square root S = D^½ by eigendecomposition, X̂ = S M S⁻¹, Ĝ = S⁻¹ G S⁻¹ and a
+/// singular value): σ̄((X̂ − jĜ)(β²I + Ĝ²)^-½) ≤ 1 ⟺ MᴴDM + j(GM − MᴴG) ≤ β²D. Returns
+/// (σ̄ − 1) divided by its rounding allowance (~ 64 (n + 4) eps cond(D block) ‖X̂ − jĜ‖ ‖(β²I + Ĝ²)^-½‖):
+/// ≤ 1 means that β is verified, +inf that D is not positive definite. Every bound returned by
+/// mu_upper_mixed, mu_upper_complex, mu_bounds and mu_sweep has passed it (or the call throws
+/// NumericalFailure: a certificate that does not verify is refused, never returned).
+/// \throws InvalidArgument on dimensions or unless β > 0 is finite.
+double mu_upper_certificate_check(const MatrixXcd& M, const BlockStructure& s, const MatrixXcd& D, const MatrixXcd& G,
+                                  double beta);
 
 /// Frequency grid: n_base log points in [10^lo, 10^hi] plus, around every pole of \p sys with
 /// damping below \p damping_threshold, n_mode points spread over ± 30 half-bandwidths
@@ -179,9 +212,17 @@ struct MuSweep {
     double w_peak_upper = 0.0, w_peak_lower = 0.0;
 };
 
-/// Bounds at every grid frequency of M(jω), then golden-section refinement of the upper and
-/// lower peaks between the neighbours of the best grid points (refined points are appended
-/// and the result re-sorted).
+/// Bounds at every grid frequency of M(jω), then golden-section refinement between the
+/// neighbours of the largest grid upper bound, of every other grid local maximum of the upper
+/// bound (real-parameter μ can have several spikes narrower than the grid spacing, and the
+/// highest need not sit beside the largest grid value) except those below the floor
+/// (upper_floor_rel) or rising above their lower neighbour by no more than the stopping gap
+/// gap_tol·(peak lower), and of the largest grid lower bound (refined points are appended
+/// and the result re-sorted). The peak is the largest value over the grid and the refined
+/// points: a spike with no local maximum of the grid beside it can still be missed, which
+/// is what a brute-force margin (rs_margin_bruteforce) checks independently.
+/// \throws NumericalFailure when an upper certificate does not verify
+///         (mu_upper_certificate_check) or a lower bound exceeds an upper bound.
 MuSweep mu_sweep(const StateSpace& M, const BlockStructure& s, const std::vector<double>& w, const MuOptions& o = {});
 
 /// Brute-force robust-stability margin for real parameters: the largest k such that
