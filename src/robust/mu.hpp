@@ -136,6 +136,11 @@ struct MuLowerBound {
     bool exact_polynomial = false;  ///< two real blocks (one of size 1): the exact polynomial path was used
     int iterations = 0;        ///< power-iteration steps, all starts
     VectorXcd power_b, power_z;  ///< final power-iteration vectors (warm start for a neighbouring frequency)
+    /// the search behind the bound covered all of Δ's unit ball, so bound = μ (to the stated
+    /// resolution): the rank-one closed form, one real block alone, the two-real-block
+    /// polynomial path, or the elimination search of size-1 scalar structures (see the list of
+    /// exact and heuristic structures above). false: a local search, a valid bound that may lie below μ.
+    bool exhaustive = false;
 };
 
 struct MuOptions {

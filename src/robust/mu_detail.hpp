@@ -45,4 +45,26 @@ using SmallCMat = Eigen::Matrix<cd, Eigen::Dynamic, Eigen::Dynamic, 0, kSmall, k
 MuUpperBound upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
                         const MuUpperBound* warm, double lower_known);
 
+/// The elimination search of mu_lower_scalar.cpp (structures of size-1 scalar blocks): at most
+/// kScalarSearchMaxBlocks blocks and a grid of at most kScalarSearchMaxDim dimensions.
+inline constexpr Index kScalarSearchMaxBlocks = 6;
+inline constexpr int kScalarSearchMaxDim = 3;
+
+struct ScalarSearchResult {
+    double bound = 0.0;   ///< certified (0: none found)
+    MatrixXcd Delta;      ///< the destabilizing Δ (empty when bound = 0)
+    double sigma_min = 0.0;
+    bool complete = false;  ///< the search ran over the whole space and its best point was certified
+    int grid_dim = -1, grid_points = 0;
+    long evaluations = 0;
+};
+
+/// The grid dimension of the elimination search for (M, s), or −1 when it does not apply
+/// (a block of size > 1, more than kScalarSearchMaxBlocks blocks, one real scalar alone, or
+/// a grid of more than kScalarSearchMaxDim dimensions). mu_lower_scalar.cpp.
+int scalar_search_dim(const MatrixXcd& M, const BlockStructure& s);
+/// The elimination search (mu.hpp, lower bound); \p mu_known a certified lower bound (or 0)
+/// that sets the grid's range, \p fine the resolution of MuOptions::exhaustive_lower.
+ScalarSearchResult scalar_lower_search(const MatrixXcd& M, const BlockStructure& s, double mu_known, bool fine);
+
 }  // namespace dobshape::mu_detail

@@ -42,9 +42,17 @@ struct LowerSearch {
         if (!(a > best.bound) || !(a > 1e3 * kEps * M.norm())) return;
         const CM Delta = Du / lam;
         const double smin = Eigen::JacobiSVD<CM>(CM::Identity(n, n) - M * Delta).singularValues()(n - 1);
+        if (!verified(smin, a)) return;
         best.bound = a;
         best.Delta = MatrixXcd(Delta);
         best.sigma_min = smin;
+    }
+
+    /// The independent check of every certificate before it is kept: I − MΔ singular to
+    /// 1e-9 max(1, ‖M‖‖Δ‖) (σ_min, by an SVD; forming I − MΔ rounds at ~n eps ‖M‖‖Δ‖, and Δ
+    /// comes from an eigenvalue real to 1e-10: room for both), ‖Δ‖ = 1/bound.
+    bool verified(double smin, double bound) const {
+        return bound > 0.0 && smin <= 1e-9 * std::max(1.0, M.norm() / bound);
     }
 
     CV eig(const CM& Delta) const {
@@ -475,7 +483,7 @@ struct LowerSearch {
                 const double av = std::abs(l1.real()) / nrm;
                 const CM Delta = Dp / cd(l1.real(), 0.0);
                 const double smin = Eigen::JacobiSVD<CM>(CM::Identity(n, n) - M * Delta).singularValues()(n - 1);
-                if (av > 1e3 * kEps * mn && (av > best.bound || (av > best.bound * (1.0 - 1e-9) && smin < best.sigma_min))) {
+                if (av > 1e3 * kEps * mn && verified(smin, av) && (av > best.bound || (av > best.bound * (1.0 - 1e-9) && smin < best.sigma_min))) {
                     best.bound = av;
                     best.Delta = MatrixXcd(Delta);
                     best.sigma_min = smin;
@@ -722,6 +730,7 @@ MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOpt
     // rank one: the closed form, exact
     if (L.rank_one_exact()) {
         L.best.converged = true;
+        L.best.exhaustive = true;
         return L.best;
     }
     using Power = typename LowerSearch<CM>::Power;
@@ -754,12 +763,28 @@ MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOpt
     // The power iteration's claim is verified by the certificate; if they disagree (no
     // convergence, or a β that no real eigenvalue confirms), fall back to the exhaustive scan.
     const bool agree = all_converged && L.best.bound > 0.0 && L.best.bound >= (1.0 - 1e-6) * beta_best;
-    bool exact = false;
-    if (!agree) exact = L.two_real_exact();
-    L.best.exact_polynomial = exact;
-    L.best.fallback = o.exhaustive_lower || (!agree && !exact);
-    if (L.best.fallback)
-        L.exhaustive(L.best.bound > 0.0 ? CM(L.best.Delta * L.best.bound) : D_last, o.boundary_points, o.exhaustive_lower);
+    if (scalar_search_dim(M, s) >= 0) {
+        // size-1 scalar blocks, small: the elimination search over the whole space, always
+        // (a converged power iteration is only a local maximum of ρ_R)
+        const ScalarSearchResult r = scalar_lower_search(M, s, L.best.bound, o.exhaustive_lower);
+        if (r.bound > L.best.bound) {
+            L.best.bound = r.bound;
+            L.best.Delta = r.Delta;
+            L.best.sigma_min = r.sigma_min;
+        }
+        L.best.exhaustive = r.complete && r.bound >= L.best.bound;
+    } else {
+        bool exact = false;
+        if (!agree) exact = L.two_real_exact();
+        L.best.exact_polynomial = exact;
+        L.best.fallback = o.exhaustive_lower || (!agree && !exact);
+        if (L.best.fallback)
+            L.exhaustive(L.best.bound > 0.0 ? CM(L.best.Delta * L.best.bound) : D_last, o.boundary_points, o.exhaustive_lower);
+        // exact: the polynomial path (its roots are all the real zeros), or one real block alone
+        // (μ = the largest real eigenvalue of M in modulus)
+        const bool one_real = s.blocks.size() == 1 && s.has_real();
+        L.best.exhaustive = exact || one_real;
+    }
     L.best.converged = agree;
     L.best.iterations = iters;
     if (keep) {
