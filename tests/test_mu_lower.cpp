@@ -166,8 +166,9 @@ double brute(const MatrixXcd& M, const std::string& code, int samples, std::mt19
 
 TEST_CASE("mixed mu lower bound: size-1 scalar structures against brute force", "[mu][mu_lower]") {
     std::mt19937 rng(2024);
-    // the structures whose elimination grid has 0..3 dimensions
-    for (const std::string code : {"rr", "rc", "cc", "rrr", "rrc", "rcc", "rrrr", "crc", "rrrc"}) {
+    // the structures searched globally (grid of 0..3 dimensions), and rrrr (searched, heuristic)
+    for (const std::string code : {"rr", "rc", "cc", "rrr", "rrc", "rcc", "crc", "rrrc", "rrrr"}) {
+        const bool global = code != "rrrr";
         const BlockStructure s = scalars(code);
         for (int t = 0; t < 3; ++t) {
             const MatrixXcd M = random_complex(s.dim(), rng);
@@ -175,14 +176,17 @@ TEST_CASE("mixed mu lower bound: size-1 scalar structures against brute force", 
             const double bf = brute(M, code, 20000, rng);
             const MuUpperBound ub = mu_upper_mixed(M, s);
             INFO(code << " trial " << t << ": brute force " << bf << ", lower " << lb.bound << ", upper " << ub.bound);
-            CHECK(lb.exhaustive);
+            CHECK(lb.exhaustive == global);
             check_certificate(M, s, lb);
             // a certified bound never exceeds μ ≤ upper (1e-9: the certificate's accuracy)
             CHECK(lb.bound <= ub.bound * (1.0 + 1e-9));
             // the brute force's zero is destabilizing, so bf ≤ μ; the search is global on these
-            // structures and must reach it: both minima are refined to ~1e-9 relative by
-            // pattern searches (measured differences ≤ 1e-7), so 1e-6
-            CHECK(lb.bound >= bf * (1.0 - 1e-6));
+            // structures and must reach it: both are refined to ~1e-9 relative by pattern
+            // searches (measured differences ≤ 1e-15 on 15 seeded problems of each), so 1e-6.
+            // rrrr (heuristic): measured gaps up to 4 % on 20 seeded problems, so 10 %
+            const double tol = global ? 1e-6 : 0.1;
+            if (bf > 1e-299) CHECK(lb.bound >= bf * (1.0 - tol));
+            else CHECK(lb.bound == 0.0);  // no zero anywhere for the brute force either: μ = 0
         }
     }
 }
@@ -245,7 +249,7 @@ TEST_CASE("mixed mu lower bound: closed forms (one complex scalar, diagonal M, r
 
 TEST_CASE("mixed mu lower bound: badly scaled D M D^-1 gives the same bound", "[mu][mu_lower]") {
     std::mt19937 rng(77);
-    for (const std::string code : {"rc", "rrc", "rrr", "rcc", "rrrr"}) {
+    for (const std::string code : {"rc", "rrc", "rrr", "rcc", "rrrc"}) {
         const BlockStructure s = scalars(code);
         const Index n = s.dim();
         const MatrixXcd M = random_complex(n, rng);
@@ -269,14 +273,16 @@ TEST_CASE("mixed mu lower bound: badly scaled D M D^-1 gives the same bound", "[
 
 TEST_CASE("mixed mu lower bound: structures beyond the elimination grid are reported heuristic", "[mu][mu_lower]") {
     std::mt19937 rng(3);
-    // five real scalars: a 3-D grid (exhaustive); six: 4-D, beyond; a repeated real scalar
-    // with a complex one: not of size-1 scalars
+    // rrcc: a 3-D grid (global); rrrcc: 4-D, beyond; five real scalars: the k form with a
+    // 3-D grid (heuristic); a repeated real scalar with a complex one: not of size-1 scalars
+    const MatrixXcd M4 = random_complex(4, rng);
+    CHECK(mu_lower(M4, scalars("rrcc")).exhaustive);
     const MatrixXcd M5 = random_complex(5, rng);
-    CHECK(mu_lower(M5, scalars("rrrrr")).exhaustive);
-    const MatrixXcd M6 = random_complex(6, rng);
-    const MuLowerBound l6 = mu_lower(M6, scalars("rrrrrr"));
-    CHECK_FALSE(l6.exhaustive);
-    check_certificate(M6, scalars("rrrrrr"), l6);
+    for (const std::string code : {"rrrcc", "rrrrr"}) {
+        const MuLowerBound l5 = mu_lower(M5, scalars(code));
+        CHECK_FALSE(l5.exhaustive);
+        check_certificate(M5, scalars(code), l5);
+    }
     const BlockStructure rep{{{BlockType::RealScalar, 2}, {BlockType::ComplexScalar, 1}}};
     const MatrixXcd M3 = random_complex(3, rng);
     CHECK_FALSE(mu_lower(M3, rep).exhaustive);

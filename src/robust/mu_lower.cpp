@@ -763,6 +763,7 @@ MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOpt
     // The power iteration's claim is verified by the certificate; if they disagree (no
     // convergence, or a β that no real eigenvalue confirms), fall back to the exhaustive scan.
     const bool agree = all_converged && L.best.bound > 0.0 && L.best.bound >= (1.0 - 1e-6) * beta_best;
+    bool global = false;
     if (scalar_search_dim(M, s) >= 0) {
         // size-1 scalar blocks, small: the elimination search over the whole space, always
         // (a converged power iteration is only a local maximum of ρ_R)
@@ -772,8 +773,12 @@ MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOpt
             L.best.Delta = r.Delta;
             L.best.sigma_min = r.sigma_min;
         }
-        L.best.exhaustive = r.complete && r.bound >= L.best.bound;
-    } else {
+        // the search is global: the power iteration may tie with it (to the refinement's
+        // accuracy, 1e-8 relative) but not beat it, or the search missed a point
+        L.best.exhaustive = r.complete && r.bound >= L.best.bound * (1.0 - 1e-8);
+        global = L.best.exhaustive;
+    }
+    if (!global) {
         bool exact = false;
         if (!agree) exact = L.two_real_exact();
         L.best.exact_polynomial = exact;
@@ -783,7 +788,7 @@ MuLowerBound lower_impl(const MatrixXcd& M, const BlockStructure& s, const MuOpt
         // exact: the polynomial path (its roots are all the real zeros), or one real block alone
         // (μ = the largest real eigenvalue of M in modulus)
         const bool one_real = s.blocks.size() == 1 && s.has_real();
-        L.best.exhaustive = exact || one_real;
+        L.best.exhaustive = L.best.exhaustive || exact || one_real;
     }
     L.best.converged = agree;
     L.best.iterations = iters;

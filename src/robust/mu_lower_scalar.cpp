@@ -289,34 +289,57 @@ struct RhoForm {
         for (Index k = 1; k < d; ++k) C(k, k - 1) = 1.0;
         Eigen::EigenSolver<SmallMat> es(C, false);
         if (es.info() != Eigen::Success) return kInf;
-        double best = kInf;
+        std::vector<double> roots;
         for (Index k = 0; k < d; ++k) {
             const cd z = es.eigenvalues()(k);
             // a real root may come out of the companion matrix with an imaginary part of
             // ~sqrt(eps) (double roots: tangency); Newton polishes it on the real axis
             if (!(z.real() > 0.0) || std::abs(z.imag()) > 1e-6 * std::abs(z)) continue;
-            double t = z.real();
+            double t = z.real(), dgv;
+            double v = gv(t, dgv);
             for (int it = 0; it < 3; ++it) {
-                double dgv;
-                const double v = gv(t, dgv);
                 if (dgv == 0.0) break;
                 const double tn = t - v / dgv;
-                if (!(tn > 0.0)) break;
+                double dn;
+                const double vn = gv(tn, dn);
+                // keep a step only if it reduces |g| (at a double root g' ≈ 0 and a step is noise)
+                if (!(tn > 0.0) || !(std::abs(vn) < std::abs(v))) break;
                 t = tn;
+                v = vn;
+                dgv = dn;
             }
-            if (t < best) best = t;
+            double scale = 0.0;  // Σ |g_k| t^k: the rounding scale of g(t)
+            for (Index j = d; j >= 0; --j) scale = scale * t + std::abs(gc(j));
+            if (!(std::abs(v) <= 1e-10 * scale)) continue;  // not a root of g after all
+            roots.push_back(t);
         }
-        if (!(best < kInf)) return kInf;
-        cd At = 0.0, Bt = 0.0;
-        for (Index k = n - 1; k >= 0; --k) {
-            At = At * best + a[static_cast<std::size_t>(k)];
-            Bt = Bt * best + b[static_cast<std::size_t>(k)];
+        std::sort(roots.begin(), roots.end());
+        for (double t : roots) {
+            cd At = 0.0, Bt = 0.0;
+            double As = 0.0, Bs = 0.0;  // Σ |coefficient| t^k: the rounding scale of A, B
+            for (Index k = n - 1; k >= 0; --k) {
+                At = At * t + a[static_cast<std::size_t>(k)];
+                Bt = Bt * t + b[static_cast<std::size_t>(k)];
+                As = As * t + std::abs(a[static_cast<std::size_t>(k)]);
+                Bs = Bs * t + std::abs(b[static_cast<std::size_t>(k)]);
+            }
+            cd w;
+            if (std::abs(Bt) > 1e-6 * Bs) {
+                w = -At / Bt;
+            } else if (std::abs(At) <= 1e-6 * As) {
+                // A and B vanish together (p factors; the real and the other perturbations
+                // destabilize without δ_e, a double root of g known to ~1e-8): δ_e = 0.
+                // The certification below decides whether it is a zero of p.
+                w = 0.0;
+            } else {
+                continue;  // B(t) = 0 alone: no finite δ_e
+            }
+            delta.assign(static_cast<std::size_t>(n), cd(0.0, 0.0));
+            for (Index i = 0; i < n; ++i) delta[static_cast<std::size_t>(i)] = t * u[static_cast<std::size_t>(i)];
+            delta[static_cast<std::size_t>(E.e0)] = w;
+            return t;
         }
-        if (!(std::abs(Bt) > 0.0)) return kInf;
-        delta.assign(static_cast<std::size_t>(n), cd(0.0, 0.0));
-        for (Index i = 0; i < n; ++i) delta[static_cast<std::size_t>(i)] = best * u[static_cast<std::size_t>(i)];
-        delta[static_cast<std::size_t>(E.e0)] = -At / Bt;
-        return best;
+        return kInf;
     }
 
     std::vector<Cand> candidates(int g, int N, std::size_t keep) {
@@ -617,8 +640,14 @@ ScalarSearchResult scalar_lower_search(const MatrixXcd& M, const BlockStructure&
         res.sigma_min = Eigen::JacobiSVD<MatrixXcd>(MatrixXcd::Identity(n, n) - M * Delta).singularValues()(n - 1);
     }
     // complete: the best point of the search is the one certified (or the search found no
-    // real zero of p at all); a best point that failed certification leaves a heuristic result
-    res.complete = top.empty() || (res.bound > 0.0 && res.bound >= (1.0 - 1e-9) / top.front().k);
+    // real zero of p at all); a best point that failed certification leaves a heuristic result.
+    // 1e-7: the search's k at a double root of g is known to ~1e-8, the certified one exactly
+    res.complete = top.empty() || (res.bound > 0.0 && res.bound >= (1.0 - 1e-7) / top.front().k);
+    // the k form (all real) is global only up to one grid dimension (rr, rrr): with two or
+    // three (rrrr, rrrrr, rrr of a real M) the refinement on the ridges of the ∞-norm falls
+    // short of brute force by up to 4 % (default) / 9e-5 (exhaustive_lower) on seeded random
+    // problems, so those results are reported heuristic
+    if (E.kind != ElimKind::Complex && g > 1) res.complete = false;
     return res;
 }
 
