@@ -63,6 +63,37 @@
 ///    complex) and reaches brute force to its resolution (~1e-3 relative measured), above that
 ///    it is thinned to a budget and is a heuristic, as are full blocks of size > 1 in a mixed
 ///    structure (a valid bound, not necessarily μ).
+///  - Lower bound by structure: which results are μ and which are heuristic
+///    (MuLowerBound::exhaustive reports it for each result).
+///    Exact: M of rank one, any structure (closed form, Young 1994; Chen, Fan, Nett 1994); one
+///    real block alone (the largest real eigenvalue of M in modulus); two real blocks, one of
+///    size 1, when the polynomial path above succeeds.
+///    Exhaustive to a stated grid resolution (mu_lower_scalar.cpp), always run for them:
+///    structures of size-1 scalars (real scalars, complex scalars, 1×1 full blocks), at most 6
+///    blocks, with a search grid of at most 3 dimensions. p(δ) = det(I − M diag(δ)) is
+///    multilinear, p = Σ_S (−1)^|S| det(M[S,S]) δ^S (principal minors of M balanced by powers
+///    of two, invariant under diagonal scaling). With a complex scalar e (m_r real, m_c complex
+///    blocks): μ = max ρ_R(QM) over q_i ∈ [−1, 1] and unit phases (Young, Newlin, Doyle); for
+///    δ = t u, δ_e = w, p = A(t) + w B(t) and |w| = t is the real polynomial equation
+///    |A(t)|² = t²|B(t)|²; μ = max over u of 1/(its smallest positive root). Grid dimension
+///    m_r + m_c − 1 (rc, cc: 1; rrc, rcc, ccc: 2; rrrc, rrcc: 3), 401 / 41 / 13 points per
+///    dimension for g = 1 / 2 / 3 (4001 / 201 / 41 with MuOptions::exhaustive_lower), the best 4
+///    (12) basins refined by a projected pattern search to 1e-11 in q and the phases. All real
+///    (m_r ≥ 2): μ = 1/min ‖δ‖∞ over the real zeros of p, the last two δ from a real quadratic
+///    (one δ when M is real): grid dimension m_r − 2, global for rr (no grid: the roots) and
+///    rrr (x = s tan u, 4001 points; 40001 with exhaustive_lower; s from a certified bound when
+///    there is one), then a pattern search with random directions (the minimum sits on a ridge
+///    of the ∞-norm). Limit: a maximum whose basin is narrower than about two grid steps can
+///    be missed; on 15 seeded random problems of each of rc, rrc, rcc, crc, rrrc, rrr the bound
+///    equals an independent brute force to 1e-15 relative (tests/test_mu_lower.cpp).
+///    Heuristic (exhaustive = false): every other structure — all real with four or five real
+///    scalars (or three with a real M; the same search runs, up to 4 % below brute force
+///    measured), repeated scalars other than the cases above, full blocks of size > 1, more
+///    blocks or grid dimensions: the power iteration, local certification and the boundary
+///    scans above; a valid bound that may lie below μ.
+///    Every Δ kept, by every path, is checked before it is returned: σ_min(I − MΔ) ≤ 1e-9
+///    max(1, ‖M‖_F ‖Δ‖) (an SVD; forming I − MΔ rounds at ~n eps ‖M‖‖Δ‖, and Δ comes from an
+///    eigenvalue real to 1e-10); a candidate that fails is dropped and the best verified one kept.
 ///  - Sweeps: lower bounds at all frequencies first (warm-started), then the upper bounds,
 ///    warm-started from the previous frequency's (D, G) (the coarse smoothing levels are then
 ///    skipped) and stopped once upper − lower ≤ gap_tol·(peak lower) (the relative gap gap_tol
@@ -153,7 +184,9 @@ struct MuOptions {
     int boundary_points = 48;   ///< scan points per box edge / per 2π of phase (exhaustive scan)
     /// run the exhaustive search at every call (the reference search: exact to the scan/grid
     /// resolution for the small structures named above, a heuristic beyond; the default runs a
-    /// coarser one only when the power iteration does not converge to a certified value)
+    /// coarser one only when the power iteration does not converge to a certified value).
+    /// Structures of size-1 scalars run their elimination search at every call, on the finer
+    /// grids with this option; MuLowerBound::exhaustive says which results are μ.
     bool exhaustive_lower = false;
     /// mu_sweep only: stop the upper-bound optimization at a frequency once the bound is below
     /// upper_floor_rel × (the largest lower bound of the sweep); such points keep a valid but
