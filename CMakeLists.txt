@@ -41,6 +41,25 @@ if(DOBSHAPE_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${DOBSHAPE_CCACHE})
 endif()
 
+# Precompiled headers (README "Build times"): parsing Eigen, Catch2, nlohmann-json and the
+# standard headers costs about 6 s of user time per test unit and 4 s per library unit (g++ 12,
+# -O3); a precompiled header is parsed once per target. Default: on without a compiler cache,
+# off with one. GCC's .gch is not byte-reproducible (two runs on the same header differ) and
+# ccache hashes it into every unit that includes it, so with ccache every new build tree (a new
+# worktree, make clean) would miss the cache for all those units; with ccache the repeated
+# builds are served by the cache instead.
+if(DOBSHAPE_CCACHE)
+  set(_pch_default OFF)
+else()
+  set(_pch_default ON)
+endif()
+option(DOBSHAPE_PCH "Precompiled headers for Eigen, the standard library, nlohmann-json and Catch2" ${_pch_default})
+if(DOBSHAPE_PCH AND DOBSHAPE_CCACHE)
+  # Asked for with ccache anyway: ccache uses a .gch only with this sloppiness.
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_SLOPPINESS=pch_defines,time_macros
+      ${DOBSHAPE_CCACHE})
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(Catch2 2 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -63,6 +82,41 @@ target_compile_options(dobshape PRIVATE ${DOBSHAPE_WARNINGS})
 # system headers anyway.)
 get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
 target_include_directories(dobshape SYSTEM PUBLIC $<BUILD_INTERFACE:${_eigen_inc}>)
+
+# Unity build (README "Build times"): the units of one concept are compiled as one translation
+# unit, so Eigen's products and expression templates that they share are instantiated once per
+# group instead of once per file. Groups are listed by hand (UNITY_BUILD_MODE GROUP); a file in no
+# group, such as a new one, is compiled on its own. Not grouped: the decompositions
+# (linalg/dense_*.cpp, instantiated once each and built side by side), the μ units
+# (robust/mu_*.cpp), synthesis/dob.cpp and io/*.cpp (changed often; a file-local name that
+# collides with another file of its group would break the grouped build only), and the folders
+# of one file. The files of one group must not define the same file-local name twice: shared
+# constants come from core/numeric.hpp through using-declarations. -DDOBSHAPE_UNITY=OFF
+# compiles every file on its own (both configurations build warning-free).
+option(DOBSHAPE_UNITY "Compile the library's units of one concept as one translation unit" ON)
+set(DOBSHAPE_UNITY_GROUPS
+  "riccati:linalg/balance linalg/care linalg/dare linalg/lyapunov linalg/schur"
+  "lti:lti/discretize lti/gramians lti/interconnect lti/state_space lti/transfer_function"
+  "analysis:analysis/dob_analysis analysis/freqresp analysis/frequency_grid analysis/hinf_norm analysis/low_frequency_match analysis/reduction"
+  "synthesis:synthesis/classical_dob synthesis/loop_shaping synthesis/loop_shaping_discrete synthesis/ncf synthesis/ncf_discrete"
+  "export:export/firmware export/sos"
+  "robstab:robust/robstab robust/uncertainty"
+  "sim:sim/disturbance sim/sampled_data")
+if(DOBSHAPE_UNITY)
+  set_target_properties(dobshape PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  foreach(_group IN LISTS DOBSHAPE_UNITY_GROUPS)
+    string(REPLACE ":" ";" _group "${_group}")
+    list(GET _group 0 _gname)
+    list(GET _group 1 _gfiles)
+    string(REPLACE " " ";" _gfiles "${_gfiles}")
+    foreach(_f IN LISTS _gfiles)
+      if(NOT EXISTS ${CMAKE_SOURCE_DIR}/src/${_f}.cpp)
+        message(FATAL_ERROR "DOBSHAPE_UNITY_GROUPS: src/${_f}.cpp does not exist (group ${_gname})")
+      endif()
+      set_source_files_properties(${CMAKE_SOURCE_DIR}/src/${_f}.cpp PROPERTIES UNITY_GROUP ${_gname})
+    endforeach()
+  endforeach()
+endif()
 
 # --- the paper's case study, defined once -----------------------------------------
 file(GLOB DOBSHAPE_PAPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/paper_repro/lib/*.cpp)
@@ -120,6 +174,22 @@ file(GLOB DOBSHAPE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.c
 add_executable(dobshape_bench ${DOBSHAPE_BENCH_SOURCES})
 target_link_libraries(dobshape_bench PRIVATE dobshape_paper)
 target_compile_options(dobshape_bench PRIVATE ${DOBSHAPE_WARNINGS})
+
+# --- precompiled headers (the option and the launcher: see the top) -------------------
+if(DOBSHAPE_PCH)
+  set(_pch_std <algorithm> <cmath> <complex> <limits> <string> <vector>)
+  target_precompile_headers(dobshape PRIVATE <Eigen/Dense> ${_pch_std})
+  target_precompile_headers(dobshape_paper PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
+  # The generators and the ledger have the same flags: one header for all of them.
+  target_precompile_headers(ledger PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
+  foreach(src ${DOBSHAPE_GENERATORS})
+    get_filename_component(name ${src} NAME_WE)
+    target_precompile_headers(${name} REUSE_FROM ledger)
+  endforeach()
+  target_precompile_headers(dobshape_tests PRIVATE <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
+  # Catch2's main defines CATCH_CONFIG_MAIN before it includes catch.hpp, and is built at -O1.
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+endif()
 
 # --- command line tool ---------------------------------------------------------------
 find_package(CLI11 CONFIG REQUIRED)

@@ -6,6 +6,7 @@
 
 #include "analysis/freqresp.hpp"
 #include "analysis/hinf_norm.hpp"
+#include "core/numeric.hpp"
 #include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/dob.hpp"
@@ -17,7 +18,7 @@ namespace dobshape {
 namespace {
 
 using cd = std::complex<double>;
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using numeric::kEps;  // machine epsilon (core/numeric.hpp)
 constexpr double kPi = 3.14159265358979323846;
 
 void require_siso(const StateSpace& s, const char* what) {

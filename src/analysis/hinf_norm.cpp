@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "analysis/freqresp.hpp"
+#include "core/numeric.hpp"
 #include "linalg/balance.hpp"
 #include "linalg/dense.hpp"
 
@@ -14,7 +15,7 @@ namespace dobshape {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using numeric::kEps;  // machine epsilon (core/numeric.hpp)
 /// c of the generous relative imaginary-axis test (see hamiltonian_spectrum()).
 constexpr double kAxisC = 1e4;
 /// Backward error of the real QR algorithm per unit of dimension, in eps ||M||_F (Golub–Van

@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "core/numeric.hpp"
 #include "linalg/balance.hpp"
 #include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
@@ -23,7 +24,7 @@ using cd = std::complex<double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using numeric::kEps;  // machine epsilon (core/numeric.hpp)
 
 void check_input(const char* name, const MatrixXd& M, Index n, bool symmetric) {
     const std::string nm(name);

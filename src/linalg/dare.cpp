@@ -7,6 +7,7 @@
 #include <limits>
 #include <string>
 
+#include "core/numeric.hpp"
 #include "linalg/balance.hpp"
 #include "linalg/dense.hpp"
 #include "linalg/lyapunov.hpp"
@@ -22,7 +23,7 @@ using cd = std::complex<double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using numeric::kEps;  // machine epsilon (core/numeric.hpp)
 
 void check_matrix(const char* name, const MatrixXd& M, Index rows, Index cols, bool symmetric) {
     const std::string nm(name);
@@ -41,16 +42,16 @@ void check_matrix(const char* name, const MatrixXd& M, Index rows, Index cols, b
     }
 }
 
-struct Residual {
+struct DareResidual {
     double rel = 0.0;
     MatrixXd R;  ///< the residual matrix
     MatrixXd K;  ///< (R + BᵀXB)⁻¹(BᵀXA + Sᵀ)
     bool ok = true;
 };
 
-Residual residual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R, const MatrixXd& S,
+DareResidual residual(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q, const MatrixXd& R, const MatrixXd& S,
                   const MatrixXd& X) {
-    Residual r;
+    DareResidual r;
     const MatrixXd XA = X * A, XB = X * B;
     const MatrixXd AtXA = A.transpose() * XA;
     MatrixXd T = A.transpose() * XB;  // AᵀXB + S
@@ -291,7 +292,7 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
     MatrixXd X = Di.asDiagonal() * Xb * Di.asDiagonal();
     X = 0.5 * (X + X.transpose()).eval();
     const MatrixXd Sz = S.size() > 0 ? S : MatrixXd::Zero(n, m);
-    Residual r = residual(A, B, Q, R, Sz, X);
+    DareResidual r = residual(A, B, Q, R, Sz, X);
 
     // --- Newton (Hewer) refinement: A_kᵀ Δ A_k − Δ + 𝓡(X) = 0, X ← X + Δ ------------------
     for (int k = 0; k < opts.newton_steps && r.ok && r.rel > 0.0; ++k) {
@@ -299,7 +300,7 @@ DareResult dare(const MatrixXd& A, const MatrixXd& B, const MatrixXd& Q_in, cons
             const MatrixXd Ak = A - B * r.K;
             MatrixXd Xn = X + dlyap(Ak.transpose(), r.R);
             Xn = 0.5 * (Xn + Xn.transpose()).eval();
-            Residual rn = residual(A, B, Q, R, Sz, Xn);
+            DareResidual rn = residual(A, B, Q, R, Sz, Xn);
             if (!(rn.rel < r.rel)) break;
             X = std::move(Xn);
             r = std::move(rn);

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "core/numeric.hpp"
 #include "linalg/schur.hpp"
 
 namespace dobshape {
@@ -19,7 +20,7 @@ using cd = std::complex<double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using numeric::kEps;  // machine epsilon (core/numeric.hpp)
 
 void check_square_pair(const char* fn, const MatrixXd& A, const MatrixXd& Q) {
     const std::string f(fn);

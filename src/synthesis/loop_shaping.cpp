@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "analysis/hinf_norm.hpp"
+#include "core/numeric.hpp"
 #include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 
@@ -200,7 +201,7 @@ std::optional<StateSpace> descriptor_controller(const MatrixXd& E, const MatrixX
     return StateSpace(Ak, Bk, Ck, Dh);
 }
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using numeric::kEps;  // machine epsilon (core/numeric.hpp)
 
 /// Re λ ≥ −100√eps |λ|: on or right of the imaginary axis to the relative accuracy of λ itself
 /// (a hidden mode merely near 0, e.g. −3e-8 in a stiff realization, is not called unstable).

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "core/numeric.hpp"
 #include "linalg/dense.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/loop_shaping.hpp"
@@ -13,7 +14,7 @@ namespace dobshape {
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using numeric::kEps;  // machine epsilon (core/numeric.hpp)
 /// SLICOT SB10ZD's default TOL: a matrix with 1-norm rcond below √eps is "singular to working
 /// precision" (more than half of the digits of what is computed with its inverse are lost).
 const double kTol = std::sqrt(kEps);
