@@ -96,7 +96,7 @@ target_include_directories(dobshape SYSTEM PUBLIC $<BUILD_INTERFACE:${_eigen_inc
 option(DOBSHAPE_UNITY "Compile the library's units of one concept as one translation unit" ON)
 set(DOBSHAPE_UNITY_GROUPS
   "riccati:linalg/balance linalg/care linalg/dare linalg/lyapunov linalg/schur"
-  "lti:lti/discretize lti/gramians lti/interconnect lti/state_space lti/transfer_function"
+  "lti:lti/abscissa lti/discretize lti/gramians lti/interconnect lti/state_space lti/transfer_function"
   "analysis:analysis/dob_analysis analysis/freqresp analysis/frequency_grid analysis/hinf_norm analysis/low_frequency_match analysis/reduction"
   "synthesis:synthesis/classical_dob synthesis/loop_shaping synthesis/loop_shaping_discrete synthesis/ncf synthesis/ncf_discrete"
   "export:export/firmware export/sos"
