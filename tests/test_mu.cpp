@@ -10,6 +10,7 @@
 #include "analysis/freqresp.hpp"
 #include "design.hpp"
 #include "lti/interconnect.hpp"
+#include "mu_helpers.hpp"
 #include "robust/mu.hpp"
 #include "robust/uncertainty.hpp"
 #include "synthesis/dob.hpp"
@@ -19,13 +20,8 @@ using cd = std::complex<double>;
 
 namespace {
 
-MatrixXcd random_complex(Index n, std::mt19937& rng) {
-    std::normal_distribution<double> N(0.0, 1.0);
-    MatrixXcd M(n, n);
-    for (Index i = 0; i < n; ++i)
-        for (Index j = 0; j < n; ++j) M(i, j) = cd(N(rng), N(rng));
-    return M;
-}
+using test::random_complex;
+using test::rank_one_mu;
 
 double sigma_max(const MatrixXcd& M) { return Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0); }
 
@@ -53,33 +49,6 @@ void check_lower_certificate(const MatrixXcd& M, const BlockStructure& s, const 
     const double smin = Eigen::JacobiSVD<MatrixXcd>(MatrixXcd::Identity(n, n) - M * lb.Delta).singularValues()(n - 1);
     // det(I − MΔ) = 0 up to the accuracy of a bisected eigenvalue (~1e-12 relative) times ‖M‖‖Δ‖
     CHECK(smin <= 1e-9 * std::max(1.0, sigma_max(M) / lb.bound));
-}
-
-/// Rank-one mixed μ, scalar blocks, from the geometry of Σ δi ci (ci = conj(bi) ai):
-/// μ = min_x Σ_real |Re ci + x Im ci| + sqrt(1 + x²) Σ_complex |ci| (convex in x).
-double rank_one_mu(const VectorXcd& a, const VectorXcd& b, const BlockStructure& s) {
-    auto phi = [&](double x) {
-        double v = 0.0;
-        for (std::size_t i = 0; i < s.blocks.size(); ++i) {
-            const cd c = std::conj(b(static_cast<Index>(i))) * a(static_cast<Index>(i));
-            v += s.blocks[i].type == BlockType::RealScalar ? std::abs(c.real() + x * c.imag())
-                                                           : std::sqrt(1.0 + x * x) * std::abs(c);
-        }
-        return v;
-    };
-    double lo = -1e4, hi = 1e4;
-    const double gr = (std::sqrt(5.0) - 1.0) / 2.0;
-    for (int it = 0; it < 300; ++it) {
-        const double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
-        (phi(c) < phi(d) ? hi : lo) = (phi(c) < phi(d) ? d : c);
-    }
-    double best = phi(0.5 * (lo + hi));
-    // breakpoints of the piecewise-linear part (the minimum of a purely real problem is at one)
-    for (std::size_t i = 0; i < s.blocks.size(); ++i) {
-        const cd c = std::conj(b(static_cast<Index>(i))) * a(static_cast<Index>(i));
-        if (s.blocks[i].type == BlockType::RealScalar && c.imag() != 0.0) best = std::min(best, phi(-c.real() / c.imag()));
-    }
-    return best;
 }
 
 }  // namespace

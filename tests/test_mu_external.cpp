@@ -10,6 +10,7 @@
 #include <sstream>
 #include <string>
 
+#include "mu_helpers.hpp"
 #include "robust/mu.hpp"
 #include "slicot_data.hpp"
 
@@ -18,21 +19,11 @@ using cd = std::complex<double>;
 
 namespace {
 
+using test::random_complex;
+using test::rank_one_mu;
+using test::scalars;
+
 const std::string kData = std::string(DOBSHAPE_SOURCE_DIR) + "/tests/data/slicot/";
-
-MatrixXcd random_complex(Index n, std::mt19937& rng) {
-    std::normal_distribution<double> N(0.0, 1.0);
-    MatrixXcd M(n, n);
-    for (Index i = 0; i < n; ++i)
-        for (Index j = 0; j < n; ++j) M(i, j) = cd(N(rng), N(rng));
-    return M;
-}
-
-BlockStructure scalars(const std::string& code) {  // "rrc": real, real, complex scalars of size 1
-    BlockStructure s;
-    for (char c : code) s.blocks.push_back({c == 'r' ? BlockType::RealScalar : BlockType::ComplexScalar, 1});
-    return s;
-}
 
 /// Every returned upper certificate, re-evaluated by the public routine, gives the bound
 /// (the same evaluation of the same numbers: equal to rounding of nothing, 1e-12 for safety)
@@ -227,39 +218,6 @@ double brute_complex(const MatrixXcd& M) {
                 }
         }
     return rb;
-}
-
-double rank_one_mu(const VectorXcd& a, const VectorXcd& b, const BlockStructure& s) {
-    // the closed form (Young 1994; Chen, Fan, Nett 1994), written here independently of the
-    // library: μ = min_x Σ_real |Re c + x Im c| + sqrt(1 + x²) Σ_complex |c|, c_i = b_iᴴ a_i
-    std::vector<cd> c;
-    Index o = 0;
-    for (const Block& bl : s.blocks) {
-        c.push_back(bl.type == BlockType::ComplexFull ? cd(b.segment(o, bl.size).norm() * a.segment(o, bl.size).norm(), 0.0)
-                                                      : b.segment(o, bl.size).dot(a.segment(o, bl.size)));
-        o += bl.size;
-    }
-    auto phi = [&](double x) {
-        double v = 0.0;
-        for (std::size_t i = 0; i < c.size(); ++i)
-            v += s.blocks[i].type == BlockType::RealScalar ? std::abs(c[i].real() + x * c[i].imag())
-                                                           : std::sqrt(1.0 + x * x) * std::abs(c[i]);
-        return v;
-    };
-    // convex: fine scan of x = tan u, then the breakpoints and ternary refinement
-    double best = phi(0.0), xb = 0.0;
-    for (int i = 1; i < 200000; ++i) {
-        const double x = std::tan(-M_PI / 2 + M_PI * i / 200000);
-        if (phi(x) < best) { best = phi(x); xb = x; }
-    }
-    for (std::size_t i = 0; i < c.size(); ++i)
-        if (s.blocks[i].type == BlockType::RealScalar && c[i].imag() != 0.0) best = std::min(best, phi(-c[i].real() / c[i].imag()));
-    double lo = xb - 1e-3 * (1 + std::abs(xb)), hi = xb + 1e-3 * (1 + std::abs(xb));
-    for (int it = 0; it < 200; ++it) {
-        const double m1 = lo + (hi - lo) / 3, m2 = hi - (hi - lo) / 3;
-        (phi(m1) < phi(m2) ? hi : lo) = (phi(m1) < phi(m2) ? m2 : m1);
-    }
-    return std::min(best, phi(0.5 * (lo + hi)));
 }
 
 }  // namespace

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "mu_helpers.hpp"
 #include "robust/mu.hpp"
 
 using namespace dobshape;
@@ -18,19 +19,8 @@ using cd = std::complex<double>;
 
 namespace {
 
-MatrixXcd random_complex(Index n, std::mt19937& rng) {
-    std::normal_distribution<double> N(0.0, 1.0);
-    MatrixXcd M(n, n);
-    for (Index i = 0; i < n; ++i)
-        for (Index j = 0; j < n; ++j) M(i, j) = cd(N(rng), N(rng));
-    return M;
-}
-
-BlockStructure scalars(const std::string& code) {  // "rrc": real, real, complex scalars of size 1
-    BlockStructure s;
-    for (char c : code) s.blocks.push_back({c == 'r' ? BlockType::RealScalar : BlockType::ComplexScalar, 1});
-    return s;
-}
+using test::random_complex;
+using test::scalars;
 
 /// A lower certificate: Δ diagonal in the structure (real entries where the block is real),
 /// σ̄(Δ) = 1/bound, I − MΔ singular to 1e-9 relative to ‖M‖‖Δ‖ (the library's own acceptance
