@@ -9,6 +9,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "robust/mu.hpp"
@@ -64,6 +65,62 @@ inline double rank_one_mu(const VectorXcd& a, const VectorXcd& b, const BlockStr
         (phi(m1) < phi(m2) ? hi : lo) = (phi(m1) < phi(m2) ? m2 : m1);
     }
     return std::min(best, phi(0.5 * (lo + hi)));
+}
+
+/// The `cap` smallest values offered, with their points, in increasing order: the start points
+/// of pattern_search_min() after a grid or a random sampling of a brute force.
+class BestPoints {
+public:
+    using Entry = std::pair<double, std::vector<double>>;
+    explicit BestPoints(std::size_t cap = 8) : cap_(cap) {}
+    void offer(double k, const std::vector<double>& x) {
+        if (points_.size() < cap_ || k < points_.back().first) {
+            points_.push_back({k, x});
+            std::sort(points_.begin(), points_.end(), [](const Entry& a, const Entry& b) { return a.first < b.first; });
+            if (points_.size() > cap_) points_.pop_back();
+        }
+    }
+    std::vector<Entry>& points() { return points_; }
+
+private:
+    std::size_t cap_;
+    std::vector<Entry> points_;
+};
+
+/// The smallest value of k_of reached from each start point by a pattern search over every move
+/// of −h, 0 or +h per coordinate (3^d − 1 moves: a minimum of a max of moduli sits on a ridge,
+/// which axis moves alone do not follow), h halved from 0.05 scale(k) while h > 1e-14 scale(k),
+/// k the point's current value. 1e300 when there is no start point.
+template <class F, class S>
+double pattern_search_min(const F& k_of, BestPoints& start, const S& scale) {
+    double kbest = 1e300;
+    std::vector<double> x;
+    for (auto& [kb, best] : start.points()) {
+        for (double h = 0.05 * scale(kb); h > 1e-14 * scale(kb); h *= 0.5)
+            for (bool moved = true; moved;) {
+                moved = false;
+                const std::size_t d = best.size();
+                int total = 1;
+                for (std::size_t i = 0; i < d; ++i) total *= 3;
+                for (int m = 0; m < total; ++m) {
+                    if (m == (total - 1) / 2) continue;  // the zero move (every digit 1)
+                    x = best;
+                    int r = m;
+                    for (std::size_t i = 0; i < d; ++i) {
+                        x[i] += h * (r % 3 - 1);
+                        r /= 3;
+                    }
+                    const double k = k_of(x);
+                    if (k < kb) {
+                        kb = k;
+                        best = x;
+                        moved = true;
+                    }
+                }
+            }
+        kbest = std::min(kbest, kb);
+    }
+    return kbest;
 }
 
 }  // namespace dobshape::test

@@ -193,10 +193,7 @@ TEST_CASE("dob_controller, reading (a), integral action in both channels: no hid
           "[reconstructed][dob][hidden_modes]") {
     const CaseStudy& cs = case_study();
     const XChannel& xc = x_channel(XWeight::Integral);
-    LoopShapingOptions opt;
-    opt.gamma_factor = kGammaFactor;
-    const LoopShapingDesign d = ncfsyn(
-        cs.Gx, to_ss(family_w_dob1({60.0, 10.0, std::numeric_limits<double>::infinity(), 0.1})), to_ss(w_dob2_tf()), opt);
+    const LoopShapingDesign d = family_dob_design({60.0, 10.0, std::numeric_limits<double>::infinity(), 0.1});
     const StateSpace& Kx = xc.design.K;
     const StateSpace Ca = dob_controller(cs.Gx, Kx, &d.K, Fig3Reading::InnerLoop);
     // one integrator per channel, one in the controller: one state fewer than side by side

@@ -19,6 +19,8 @@ using cd = std::complex<double>;
 
 namespace {
 
+using test::BestPoints;
+using test::pattern_search_min;
 using test::random_complex;
 using test::rank_one_mu;
 using test::scalars;
@@ -93,46 +95,16 @@ double brute_last_complex(const MatrixXcd& M, Index nreal) {
     };
     const int N = nreal == 1 ? 20001 : 1501;
     auto coord = [&](int i) { return sc * std::tan(-1.5 + 3.0 * i / (N - 1)); };
-    std::vector<std::pair<double, std::vector<double>>> top;  // the best grid points
+    BestPoints top;  // the best grid points
     std::vector<double> x(static_cast<std::size_t>(nreal));
     const int N2 = nreal == 1 ? 1 : N;
     for (int i = 0; i < N; ++i)
         for (int j = 0; j < N2; ++j) {
             x[0] = coord(i);
             if (nreal == 2) x[1] = coord(j);
-            const double k = k_of(x);
-            if (top.size() < 8 || k < top.back().first) {
-                top.push_back({k, x});
-                std::sort(top.begin(), top.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-                if (top.size() > 8) top.pop_back();
-            }
+            top.offer(k_of(x), x);
         }
-    double kbest = 1e300;
-    for (auto& [kb, best] : top) {
-        for (double h = 0.05 * sc; h > 1e-14 * sc; h *= 0.5)
-            for (bool moved = true; moved;) {
-                moved = false;
-                for (std::size_t d = 0; d < best.size(); ++d)
-                    for (double sg : {-1.0, 1.0}) {
-                        x = best;
-                        x[d] += sg * h;
-                        const double k = k_of(x);
-                        if (k < kb) { kb = k; best = x; moved = true; }
-                    }
-                // diagonal moves too (the minimum of a max of two moduli sits on a ridge)
-                for (double s1 : {-1.0, 1.0})
-                    for (double s2 : {-1.0, 1.0}) {
-                        if (best.size() < 2) break;
-                        x = best;
-                        x[0] += s1 * h;
-                        x[1] += s2 * h;
-                        const double k = k_of(x);
-                        if (k < kb) { kb = k; best = x; moved = true; }
-                    }
-            }
-        kbest = std::min(kbest, kb);
-    }
-    return 1.0 / kbest;
+    return 1.0 / pattern_search_min(k_of, top, [&](double) { return sc; });
 }
 
 /// Brute force for three real scalars: for δ1 on a grid, Im δ3(δ1, δ2) = 0 with δ3 a Möbius

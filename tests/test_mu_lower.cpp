@@ -19,6 +19,8 @@ using cd = std::complex<double>;
 
 namespace {
 
+using test::BestPoints;
+using test::pattern_search_min;
 using test::random_complex;
 using test::scalars;
 
@@ -112,44 +114,13 @@ double brute(const MatrixXcd& M, const std::string& code, int samples, std::mt19
     };
     const double sc = 1.0 / Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0);
     std::uniform_real_distribution<double> U(-1.5, 1.5);
-    std::vector<std::pair<double, std::vector<double>>> top;
+    BestPoints top;
     std::vector<double> x(fr.size());
     for (int it = 0; it < samples; ++it) {
         for (double& v : x) v = sc * std::tan(U(rng));
-        const double k = k_of(x);
-        if (top.size() < 8 || k < top.back().first) {
-            top.push_back({k, x});
-            std::sort(top.begin(), top.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
-            if (top.size() > 8) top.pop_back();
-        }
+        top.offer(k_of(x), x);
     }
-    double kbest = 1e300;
-    for (auto& [kb, best] : top) {
-        for (double h = 0.05 * std::min(kb, 1e3 * sc); h > 1e-14 * std::min(kb, 1e3 * sc); h *= 0.5)
-            for (bool moved = true; moved;) {
-                moved = false;
-                const std::size_t d = best.size();
-                int total = 1;
-                for (std::size_t i = 0; i < d; ++i) total *= 3;
-                for (int m = 0; m < total; ++m) {
-                    if (m == (total - 1) / 2) continue;  // the zero move (every digit 1)
-                    x = best;
-                    int r = m;
-                    for (std::size_t i = 0; i < d; ++i) {
-                        x[i] += h * (r % 3 - 1);
-                        r /= 3;
-                    }
-                    const double k = k_of(x);
-                    if (k < kb) {
-                        kb = k;
-                        best = x;
-                        moved = true;
-                    }
-                }
-            }
-        kbest = std::min(kbest, kb);
-    }
-    return 1.0 / kbest;
+    return 1.0 / pattern_search_min(k_of, top, [&](double kb) { return std::min(kb, 1e3 * sc); });
 }
 
 }  // namespace

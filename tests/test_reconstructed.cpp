@@ -159,10 +159,7 @@ TEST_CASE("an integral-action design of the family: closed loop stable by two ro
           "[reconstructed][consistency]") {
     const CaseStudy& cs = case_study();
     const XChannel& xc = x_channel(XWeight::Integral);
-    LoopShapingOptions opt;
-    opt.gamma_factor = kGammaFactor;
-    const LoopShapingDesign d = ncfsyn(
-        cs.Gx, to_ss(family_w_dob1({60.0, 10.0, std::numeric_limits<double>::infinity(), 0.1})), to_ss(w_dob2_tf()), opt);
+    const LoopShapingDesign d = family_dob_design({60.0, 10.0, std::numeric_limits<double>::infinity(), 0.1});
     const StateSpace C = dob_controller(cs.Gx, xc.design.K, &d.K, Fig3Reading::Classical);
     // Route 1: eigenvalues of the loop of G and C.
     const VectorXcd p1 = dob_closed_loop(cs.Gx, C).poles();

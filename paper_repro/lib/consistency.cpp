@@ -27,6 +27,12 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 }  // namespace
 
+LoopShapingDesign family_dob_design(const DobWeightParams& p) {
+    LoopShapingOptions opt;
+    opt.gamma_factor = kGammaFactor;
+    return ncfsyn(case_study().Gx, to_ss(family_w_dob1(p)), to_ss(w_dob2_tf()), opt);
+}
+
 //! [family_w_dob1]
 TransferFunction family_w_dob1(const DobWeightParams& p, const PlantParameters& g) {
     if (!(p.crossover_hz > 0.0) || !(p.pole_ratio > 0.0) || !(p.zeta_z > 0.0))
@@ -139,9 +145,7 @@ DesignScore score_design(const DobWeightParams& p, XWeight x, int box_n) {
         const CaseStudy& cs = case_study();
         const XChannel& xc = x_channel(x);
         const TransferFunction w = family_w_dob1(p);
-        LoopShapingOptions opt;
-        opt.gamma_factor = kGammaFactor;
-        const LoopShapingDesign d = ncfsyn(cs.Gx, to_ss(w), to_ss(w_dob2_tf()), opt);
+        const LoopShapingDesign d = family_dob_design(p);
         const bool integral = !std::isfinite(p.dc_gain_db);
         s.eps_dob = d.margin.eps_max;
         s.eps_x = xc.design.margin.eps_max;
@@ -258,9 +262,7 @@ const IntegralReconstruction& integral_reconstruction() {
             }
         if (best < 0) throw NumericalFailure("integral_reconstruction: no candidate is robustly stable with |S| <= 6 dB");
         out.score = out.candidates[static_cast<std::size_t>(best)];
-        LoopShapingOptions opt;
-        opt.gamma_factor = kGammaFactor;
-        out.dob = ncfsyn(case_study().Gx, to_ss(family_w_dob1(out.score.params)), to_ss(w_dob2_tf()), opt);
+        out.dob = family_dob_design(out.score.params);
         out.x = &x_channel(XWeight::Integral);
         return out;
     }();

@@ -46,6 +46,10 @@ struct DobWeightParams {
 /// (g_0 ≤ √(1 + 1/r²)), or for non-positive f_c, r, ζ_z.
 TransferFunction family_w_dob1(const DobWeightParams& p, const PlantParameters& plant = {});
 
+/// The DOB-channel loop-shaping design of the family: ncfsyn on G_x with W_DOB1 =
+/// family_w_dob1(p), W_DOB2 of Eq. (13), γ = kGammaFactor · γ_min (step ④).
+LoopShapingDesign family_dob_design(const DobWeightParams& p);
+
 /// Which W_x1 the feedback channel uses.
 enum class XWeight { Printed, Integral };
 std::string to_string(XWeight x);
