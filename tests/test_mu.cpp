@@ -127,7 +127,7 @@ TEST_CASE("mu of a diagonal matrix is the largest admissible diagonal entry", "[
     const MuBounds b = mu_bounds(M, s);
     CHECK(b.lower.bound == Approx(2.0).epsilon(1e-12));  // an exactly real eigenvalue of a diagonal MΔ
     check_lower_certificate(M, s, b.lower);
-    // BFGS on the smoothed objective: stops within gap_tol (1e-4) of the lower bound
+    // the upper-bound optimization stops within gap_tol (1e-4) of the lower bound
     CHECK(b.upper.bound == Approx(2.0).epsilon(2e-4));
     CHECK(b.upper_complex.bound == Approx(4.0).epsilon(1e-6));  // complex: max |m_ii| = 4 (D cannot help)
 }
@@ -155,10 +155,15 @@ TEST_CASE("rank-one mixed mu has a closed form", "[mu]") {
             // bounds must bracket the exact value (eigenvalue rounding: 1e-9 relative)
             CHECK(b.lower.bound <= mu * (1.0 + 1e-9));
             CHECK(b.upper.bound >= mu * (1.0 - 1e-9));
-            // D-G scaling is lossless for rank one (Young 1994): tight to the optimizer's accuracy;
-            // the smoothed BFGS stalls short of the optimum on some three-real rank-one problems
-            // (measured up to 3.2e-3 relative over 40 seeded cases), so 4e-3
-            CHECK(b.upper.bound <= mu * (1.0 + 4e-3));
+            // D-G scaling is lossless for rank one (Young 1994), but with three or more real
+            // scalars the infimum is approached only as D becomes singular (a block's d → 0),
+            // which the method of centers follows slowly: measured up to 4.8e-4 relative on these
+            // and other seeded rank-one cases (SLICOT AB13MD on the same matrices: 4e-4 to 3e-2),
+            // exact to 1e-12 where the infimum is attained; 1e-3
+            CHECK(b.upper.bound <= mu * (1.0 + 1e-3));
+            const MuUpperBound u = mu_upper_mixed(M, s);  // run to its end (no lower bound to stop at)
+            CHECK(u.bound >= mu * (1.0 - 1e-9));
+            CHECK(u.bound <= mu * (1.0 + 1e-3));
             check_lower_certificate(M, s, b.lower);
         }
 }

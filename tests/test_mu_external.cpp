@@ -259,8 +259,9 @@ TEST_CASE("rank-one mu is exact for real, complex and mixed structures (closed f
             // the closed form to the accuracy of its 1-D minimization (1e-10 relative)
             CHECK(r.lower.bound == Approx(mu).epsilon(1e-9));
             CHECK(r.upper.bound >= mu * (1.0 - 1e-9));
-            // D-G is lossless for rank one (Young 1994): tight to the accuracy of the smoothed BFGS,
-            // which does not always reach gap_tol (measured up to 4e-4 here): 1e-3
+            // D-G is lossless for rank one (Young 1994); where the infimum needs a singular D
+            // (three or more real scalars) the method of centers stays above it by up to 4.8e-4
+            // relative (measured; AB13MD: 4e-4 to 3e-2 on such matrices): 1e-3
             CHECK(r.upper.bound <= mu * (1.0 + 1e-3));
             check_lower_certificate(M, r.lower);
             check_upper_certificate(M, s, r.upper);

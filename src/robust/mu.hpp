@@ -10,17 +10,21 @@
 ///    Hermitian r×r blocks for repeated scalars, d I for full blocks) and G = Gᴴ (nonzero only
 ///    on the real blocks, full Hermitian r×r) with  MᴴDM + j(GM − MᴴG) − β²D ≤ 0.
 ///    The smallest such β² is λ_max of the pencil (MᴴDM + j(GM − MᴴG), D), minimized over
-///    (D, G) (a quasiconvex generalized-eigenvalue problem). Here D = LLᴴ (block Cholesky,
-///    positive diagonal through exp), G Hermitian, and the maximum eigenvalue is smoothed by a
-///    log-sum-exp at temperatures decreasing relative to the current λ_max and minimized by BFGS with analytic gradients
-///    (dλ = vᴴ(dA − λ dD)v, vᴴDv = 1). No LMI solver: any (D, G) gives a valid bound, the
-///    optimization only decides how tight it is. Everything is computed in the coordinates
-///    of D: H = M̃ᴴM̃ + j(G̃M̃ − M̃ᴴG̃) with M̃ = Lᴴ M L⁻ᴴ and the scaled G̃ = L⁻¹ G L⁻ᴴ as the
-///    parameters, so neither the search nor the rounding allowance sees cond(D) (a badly
-///    scaled D M D⁻¹ gives the same bound as M for cond(D) up to 1e10); the returned bound is
-///    the evaluation of the returned (D, G) by mu_upper_from_certificate's routine, and a
-///    certified bound of 0 stops the search (G stays finite). With G = 0 and every block
-///    treated as complex the same routine gives the complex D-scaling bound
+///    (D, G) (a quasiconvex generalized-eigenvalue problem), here by the method of centers
+///    (Boyd and El Ghaoui 1993): with a level t above the current λ, (D, G) moves to the
+///    analytic centre of {tD − A ≻ 0, D ≻ 0} (damped Newton on the log-det barrier with tr D
+///    fixed; the Newton system comes from one 2n×2n Gram matrix, since every parameter enters
+///    the LMI as a rank-2r term), then t moves to λ + θ(t − λ). The frame is moved to the
+///    current D after every level (M̃ = Lᴴ M L⁻ᴴ, G̃ = L⁻¹ G L⁻ᴴ, D = I again), so neither the
+///    Newton systems nor the rounding allowance see cond(D) (a badly scaled D M D⁻¹ gives the
+///    same bound as M for cond(D) up to 1e10). Young's scaled G (D^-½ G D^-½ of a real block)
+///    is kept below 1e3 (σ̄(M̃) ~ 1) by a barrier of its own, so the centre does not run out
+///    along a ray of growing G. About 20 levels reach 1e-9 relative (SLICOT AB13MD, which
+///    computes the same bound, agrees to ~1e-9 on random mixed problems). No LMI solver: any
+///    (D, G) gives a valid bound, the optimization only decides how tight it is; the
+///    returned bound is the evaluation of the returned (D, G) by mu_upper_from_certificate's
+///    routine, and a certified bound of 0 stops the search (G stays finite). With G = 0 and
+///    every block treated as complex the same routine gives the complex D-scaling bound
 ///    min σ̄(D^½ M D^-½), started from Osborne balancing.
 ///  - Lower bound: μ(M) = max over the unit ball of 𝚫 of the real spectral radius ρ_R(MΔ)
 ///    (Young–Doyle). Candidates come from the Young–Doyle power iteration on the alignment
@@ -113,9 +117,9 @@
 /// \endcode
 /// Cost (3×3 M of Fig. 9, one core): lower bound ~0.1 ms per frequency on the polynomial path
 /// (mostly the power iteration), ~0.5 ms where the boundary scan runs (≈100–400 3×3 complex
-/// eigenproblems); upper bounds from a few to ~1000 BFGS steps (near the modes, where the D–G
-/// bound keeps a gap), each a 3×3 Hermitian eigenproblem with gradient. Bench mu_fig9: the
-/// whole 1000-frequency sweep in ~0.3 s.
+/// eigenproblems); upper bounds about 20 levels of the method of centers, a few Newton steps
+/// each (fewer from a neighbouring frequency's certificate, or when the bound reaches the
+/// lower bound). make bench: mu_fig9 is the whole 1000-frequency sweep.
 /// Sources: M. K. H. Fan, A. L. Tits, J. C. Doyle, IEEE TAC 36 (1991) 25–38; P. M. Young,
 /// M. P. Newlin, J. C. Doyle, Int. J. Robust Nonlinear Control 5 (1995); P. M. Young, J. C. Doyle,
 /// IEEE TAC 42 (1997) 123–128; A. Packard, J. C. Doyle, Automatica 29 (1993) 71–109.
@@ -179,7 +183,7 @@ struct MuLowerBound {
 };
 
 struct MuOptions {
-    int max_bfgs_iterations = 60;  ///< per smoothing temperature
+    int max_scaling_iterations = 200;  ///< upper bound: levels of the method of centers (about 20 reach 1e-9)
     /// stop the upper-bound optimization once upper ≤ (1 + gap_tol) · lower (lower known)
     double gap_tol = 1e-4;
     int power_iterations = 60;  ///< per start
@@ -195,7 +199,7 @@ struct MuOptions {
     /// mu_sweep only: stop the upper-bound optimization at a frequency once the bound is below
     /// upper_floor_rel × (the largest lower bound of the sweep); such points keep a valid but
     /// not minimized certificate (the peak, all that a robust-stability test reads, is
-    /// unaffected; about 3x fewer BFGS steps on the Fig. 9 sweep). 0 minimizes everywhere.
+    /// unaffected; fewer Newton steps on the Fig. 9 sweep). 0 minimizes everywhere.
     double upper_floor_rel = 1e-3;
     unsigned seed = 1;
 };

@@ -34,7 +34,7 @@ inline void check_matrix(const MatrixXcd& M, const BlockStructure& s, const char
     if (!M.allFinite()) throw InvalidArgument(std::string(who) + ": M has non-finite entries");
 }
 
-/// The upper-bound machinery is written once for a complex matrix type CM: MatrixXcd in
+/// The lower-bound machinery is written once for a complex matrix type CM: MatrixXcd in
 /// general, and a dynamic matrix with a small compile-time maximum size (no heap
 /// allocation in the inner loop) when dim ≤ kSmall — the Fig. 9 problem is 3×3.
 inline constexpr Index kSmall = 4;

@@ -1,5 +1,6 @@
-// mu.hpp: the mixed D–G scaling upper bound and the complex D bound (BFGS on the smoothed
-// λ_max of the pencil), and the exact re-evaluation of an upper-bound certificate.
+// mu.hpp: the mixed D–G scaling upper bound and the complex D bound (the method of centers on
+// the generalized eigenvalue problem of the pencil), and the exact re-evaluation of an
+// upper-bound certificate.
 #include "robust/mu.hpp"
 
 #include <algorithm>
@@ -16,7 +17,7 @@ namespace dobshape {
 using namespace mu_detail;
 
 // ---------------------------------------------------------------------------------------
-// Upper bound: minimize λ_max of the pencil (MᴴDM + j(GM − MᴴG), D) over D = LLᴴ, G.
+// Upper bound: minimize λ_max of the pencil (MᴴDM + j(GM − MᴴG), D) over D, G.
 // ---------------------------------------------------------------------------------------
 namespace {
 
@@ -35,182 +36,323 @@ inline double scaled_allowance(double n, double kappa, double mt, double gt, dou
     return 2.0 * mt * em + em * em + 2.0 * gt * em + 2.0 * eg * mt + 2.0 * eg * em + mt * mt * fnorm + form + eig;
 }
 
-template <class CM>
-struct ScalingProblem {
-    using RV = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, CM::MaxRowsAtCompileTime, 1>;
-    using CV = Eigen::Matrix<cd, Eigen::Dynamic, 1, 0, CM::MaxRowsAtCompileTime, 1>;
-    const CM& M;  // normalized (σ̄ = 1)
-    const BlockStructure& s;
-    bool use_g;
-    std::vector<Index> off;
-    Index n;
-    Index nparam = 0;
+/// The scalings in the current frame of the method of centers: with the accumulated block
+/// lower-triangular T (D_total = T D Tᴴ, G_total = T G Tᴴ in the frame of the normalized
+/// matrix M0), the frame's matrix is M = Tᴴ M0 T⁻ᴴ, and the pencil of (D, G) in the frame is
+/// congruent to that of (D_total, G_total) in M0's (so λ is the same). The frame is moved to the
+/// current D after every centering (D = I again), so the Newton systems stay well conditioned
+/// whatever cond(D_total) becomes.
+///
+/// Parameters x: per block b (offset o, size r, P_b the columns o..o+r of I), D_b = Σ x_k C_k
+/// over a real basis C_k of the r×r Hermitian matrices (d I for a full block), and for a real
+/// block G_b = Σ x_k C_k likewise. Every basis element's contribution to the LMI matrix
+/// S(x) = tD − MᴴDM − j(GM − MᴴG) has the low-rank form U_b K_k U_bᴴ with U_b = [P_b, N_b],
+/// N_b = Mᴴ P_b (n × 2r) and the 2r×2r
+///     K_k = [[t C_k, 0], [0, −C_k]]   (D)      K_k = [[0, −j C_k], [j C_k, 0]]   (G),
+/// so the Newton system's entries tr(S⁻¹S_k S⁻¹S_l) = tr(K_k Γ_bc K_l Γ_cb) come from one Gram
+/// matrix Γ = Uᴴ S⁻¹ U (2n × 2n): a Newton step costs O(n³) whatever the number of parameters.
+class CenterProblem {
+public:
+    struct Param {
+        std::size_t block;
+        bool is_g;
+        MatrixXcd C;  // r × r Hermitian basis element
+    };
 
-    ScalingProblem(const CM& M_, const BlockStructure& s_, bool g) : M(M_), s(s_), use_g(g), off(offsets(s_)), n(s_.dim()) {
-        for (const Block& b : s.blocks) {
-            nparam += is_scalar_type(b.type) ? b.size * b.size : 1;
-            if (use_g && b.type == BlockType::RealScalar) nparam += b.size * b.size;
-        }
-    }
-
-    /// θ → (L, G̃): D = LLᴴ (block lower triangular, positive diagonal through exp) and the
-    /// *scaled* G̃ = L⁻¹ G L⁻ᴴ, so that every parameter is of the size of the scaled problem
-    /// whatever cond(D) is.
-    void unpack(const VectorXd& th, CM& L, CM& Gt) const {
-        L.setZero(n, n);
-        Gt.setZero(n, n);
-        Index k = 0;
+    CenterProblem(const MatrixXcd& M0, const BlockStructure& s, bool use_g)
+        : s_(s), n_(s.dim()), off_(offsets(s)), M_(M0), T_(MatrixXcd::Identity(s.dim(), s.dim())) {
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             const Block& b = s.blocks[bi];
-            const Index o = off[bi], r = b.size;
-            if (is_scalar_type(b.type)) {
-                // |log l| ≤ 150: D spans at most 1e±130, so the normalized certificate neither
-                // underflows nor overflows (the search is flat beyond)
-                for (Index a = 0; a < r; ++a) L(o + a, o + a) = std::exp(std::clamp(th(k++), -150.0, 150.0));
-                for (Index a = 0; a < r; ++a)
-                    for (Index c = 0; c < a; ++c) {
-                        L(o + a, o + c) = cd(th(k), th(k + 1));
-                        k += 2;
-                    }
-            } else {
-                const double e = std::exp(std::clamp(th(k++), -150.0, 150.0));
-                for (Index a = 0; a < r; ++a) L(o + a, o + a) = e;
+            const Index r = b.size;
+            if (!is_scalar_type(b.type)) {
+                params_.push_back({bi, false, MatrixXcd::Identity(r, r)});
+                continue;
             }
-            if (use_g && b.type == BlockType::RealScalar) {
-                for (Index a = 0; a < r; ++a) Gt(o + a, o + a) = th(k++);
-                for (Index a = 0; a < r; ++a)
-                    for (Index c = 0; c < a; ++c) {
-                        Gt(o + a, o + c) = cd(th(k), th(k + 1));
-                        Gt(o + c, o + a) = std::conj(Gt(o + a, o + c));
-                        k += 2;
-                    }
-            }
-        }
-    }
-
-    /// Packs (D, G) (D Hermitian PD in the structure). Returns false if D is not PD.
-    bool pack(const MatrixXcd& D, const MatrixXcd& G, VectorXd& th) const {
-        th.resize(nparam);
-        Index k = 0;
-        for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
-            const Block& b = s.blocks[bi];
-            const Index o = off[bi], r = b.size;
-            MatrixXcd Lb;
-            if (is_scalar_type(b.type)) {
-                Eigen::LLT<MatrixXcd> llt(D.block(o, o, r, r));
-                if (llt.info() != Eigen::Success) return false;
-                Lb = llt.matrixL();
-                for (Index a = 0; a < r; ++a) th(k++) = std::log(Lb(a, a).real());
-                for (Index a = 0; a < r; ++a)
-                    for (Index c = 0; c < a; ++c) {
-                        th(k++) = Lb(a, c).real();
-                        th(k++) = Lb(a, c).imag();
-                    }
-            } else {
-                const double d = D(o, o).real();
-                if (!(d > 0.0)) return false;
-                th(k++) = 0.5 * std::log(d);
-            }
-            if (use_g && b.type == BlockType::RealScalar) {
-                MatrixXcd Gt = MatrixXcd::Zero(r, r);
-                if (G.size()) {
-                    const MatrixXcd Ti = Lb.triangularView<Eigen::Lower>().solve(MatrixXcd::Identity(r, r));
-                    Gt = Ti * G.block(o, o, r, r) * Ti.adjoint();
+            auto hermitian_basis = [&](bool is_g) {
+                for (Index a = 0; a < r; ++a) {
+                    MatrixXcd C = MatrixXcd::Zero(r, r);
+                    C(a, a) = 1.0;
+                    params_.push_back({bi, is_g, C});
                 }
-                for (Index a = 0; a < r; ++a) th(k++) = Gt(a, a).real();
                 for (Index a = 0; a < r; ++a)
                     for (Index c = 0; c < a; ++c) {
-                        th(k++) = Gt(a, c).real();
-                        th(k++) = Gt(a, c).imag();
+                        MatrixXcd C = MatrixXcd::Zero(r, r);
+                        C(a, c) = C(c, a) = 1.0;
+                        params_.push_back({bi, is_g, C});
+                        C(a, c) = kJ;
+                        C(c, a) = -kJ;
+                        params_.push_back({bi, is_g, C});
                     }
-            }
+            };
+            hermitian_basis(false);
+            if (use_g && b.type == BlockType::RealScalar) hermitian_basis(true);
         }
-        return th.allFinite();
-    }
-
-    /// max over the blocks of ‖L_b‖_F ‖L_b⁻¹‖_F (see scaled_allowance)
-    double block_kappa(const CM& L, const CM& T) const {
-        double k = 1.0;
+        trace_.resize(static_cast<Index>(params_.size()));
+        for (std::size_t k = 0; k < params_.size(); ++k)
+            trace_(static_cast<Index>(k)) = params_[k].is_g ? 0.0 : params_[k].C.trace().real();
+        // per block: its columns in U, whether it carries G; per parameter: its dQ (−log det Q_b)
+        Index c = 0;
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
-            const Index o = off[bi], r = s.blocks[bi].size;
-            k = std::max(k, L.block(o, o, r, r).norm() * T.block(o, o, r, r).norm());
+            uoff_.push_back(c);
+            c += 2 * s.blocks[bi].size;
+            bool hg = false;
+            for (const Param& p : params_) hg = hg || (p.block == bi && p.is_g);
+            has_g_.push_back(hg);
         }
-        return k;
-    }
-
-    /// Smoothed λ_max (temperature tau) and its gradient; the exact λ_max of the computed
-    /// scaled matrix H = M̃ᴴM̃ + j(G̃M̃ − M̃ᴴG̃) in lam_max, and in lam_cert λ_max plus its rounding
-    /// allowance (a valid bound on the λ_max of the exact pencil).
-    double eval(const VectorXd& th, double tau, VectorXd* grad, double& lam_max, double* lam_cert = nullptr) const {
-        CM L, Gt;
-        unpack(th, L, Gt);
-        const CM T = L.template triangularView<Eigen::Lower>().solve(CM::Identity(n, n));
-        const CM Mt = L.adjoint() * M * T.adjoint();
-        CM H = Mt.adjoint() * Mt;
-        if (use_g) H += kJ * (Gt * Mt - Mt.adjoint() * Gt);
-        H = 0.5 * (H + H.adjoint()).eval();
-        lam_max = std::numeric_limits<double>::infinity();
-        if (lam_cert) *lam_cert = lam_max;
-        // a trial step of the line search may overflow exp(): reject it (the step is halved)
-        if (!H.allFinite()) return lam_max;
-        Eigen::SelfAdjointEigenSolver<CM> es(H, grad ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
-        if (es.info() != Eigen::Success) throw NumericalFailure("mu upper bound: Hermitian eigensolver failed");
-        const RV& lam = es.eigenvalues();
-        lam_max = lam(n - 1);
-        if (lam_cert) {
-            const double kap = block_kappa(L, T);
-            *lam_cert = lam_max + scaled_allowance(static_cast<double>(n), kap, Mt.norm(), Gt.norm(), H.norm(), 0.0);
-        }
-        RV w(n);
-        double sw = 0.0;  // summed by hand: GCC flags a vectorized sum of a bounded vector
-        for (Index i = 0; i < n; ++i) {
-            w(i) = std::exp((lam(i) - lam_max) / tau);
-            sw += w(i);
-        }
-        for (Index i = 0; i < n; ++i) w(i) /= sw;
-        const double f = lam_max + tau * std::log(sw);
-        if (!grad) return f;
-        // dλ_i = 2 Re tr(dLᴴ X), X_b = L_b⁻ᴴ Σ w_i (p_b r_bᴴ − u_b s_bᴴ) with p = M̃u, g = G̃u,
-        // r = p − j g, s = M̃ᴴ r (from dM̃ = E M̃ − M̃ E, E = dLᴴ L⁻ᴴ); and for G̃:
-        // dλ_i = −2 Im tr(dG̃ p uᴴ)
-        const CM& U = es.eigenvectors();
-        const CM P = Mt * U;
-        const CM R = use_g ? CM(P - kJ * (Gt * U)) : P;
-        const CM S = Mt.adjoint() * R;
-        grad->setZero(nparam);
-        Index k = 0;
-        for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
-            const Block& b = s.blocks[bi];
-            const Index o = off[bi], r = b.size;
-            CM W = CM::Zero(r, r), Y = CM::Zero(r, r);
-            for (Index i = 0; i < n; ++i) {
-                if (w(i) < 1e-300) continue;
-                const CV p = P.col(i).segment(o, r), u = U.col(i).segment(o, r);
-                W += w(i) * (p * R.col(i).segment(o, r).adjoint() - u * S.col(i).segment(o, r).adjoint());
-                if (use_g && b.type == BlockType::RealScalar) Y += w(i) * (p * u.adjoint());
-            }
-            const CM X = T.block(o, o, r, r).adjoint() * W;
-            if (is_scalar_type(b.type)) {
-                for (Index a = 0; a < r; ++a) (*grad)(k++) = 2.0 * X(a, a).real() * L(o + a, o + a).real();
-                for (Index a = 0; a < r; ++a)
-                    for (Index c = 0; c < a; ++c) {
-                        (*grad)(k++) = 2.0 * X(a, c).real();
-                        (*grad)(k++) = 2.0 * X(a, c).imag();
-                    }
+        for (const Param& p : params_) {
+            const Index r = s.blocks[p.block].size;
+            MatrixXcd dQ = MatrixXcd::Zero(2 * r, 2 * r);
+            if (p.is_g) {
+                dQ.topRightCorner(r, r) = p.C;
+                dQ.bottomLeftCorner(r, r) = p.C;
             } else {
-                (*grad)(k++) = 2.0 * X.trace().real() * L(o, o).real();
+                dQ.topLeftCorner(r, r) = kGBound * p.C;
+                dQ.bottomRightCorner(r, r) = kGBound * p.C;
             }
-            if (use_g && b.type == BlockType::RealScalar) {
-                for (Index a = 0; a < r; ++a) (*grad)(k++) = -2.0 * Y(a, a).imag();
-                for (Index a = 0; a < r; ++a)
-                    for (Index c = 0; c < a; ++c) {
-                        (*grad)(k++) = -2.0 * (Y(c, a) + Y(a, c)).imag();
-                        (*grad)(k++) = -2.0 * (Y(c, a) - Y(a, c)).real();
-                    }
+            dQ_.push_back(dQ);
+        }
+        work_.W.resize(params_.size());
+        work_.Zd.resize(params_.size());
+        work_.Zq.resize(params_.size());
+        work_.Dinv.resize(s.blocks.size());
+        work_.Qinv.resize(s.blocks.size());
+        x_ = pack(MatrixXcd::Identity(n_, n_), MatrixXcd::Zero(n_, n_));
+    }
+
+    Index n() const { return n_; }
+    Index nparam() const { return static_cast<Index>(params_.size()); }
+    const VectorXd& x() const { return x_; }
+    void set_x(const VectorXd& x) { x_ = x; }
+
+    /// x → (D, G) in the current frame.
+    void unpack(const VectorXd& x, MatrixXcd& D, MatrixXcd& G) const {
+        D.setZero(n_, n_);
+        G.setZero(n_, n_);
+        for (std::size_t k = 0; k < params_.size(); ++k) {
+            const Param& p = params_[k];
+            const Index o = off_[p.block], r = s_.blocks[p.block].size;
+            (p.is_g ? G : D).block(o, o, r, r) += x(static_cast<Index>(k)) * p.C;
+        }
+    }
+    /// (D, G) (block diagonal, Hermitian, in the structure) → x: the coefficients in the basis.
+    VectorXd pack(const MatrixXcd& D, const MatrixXcd& G) const {
+        VectorXd x(nparam());
+        for (std::size_t k = 0; k < params_.size(); ++k) {
+            const Param& p = params_[k];
+            const Index o = off_[p.block], r = s_.blocks[p.block].size;
+            const MatrixXcd& X = p.is_g ? G : D;
+            // the basis is orthogonal in the trace inner product: the coefficient is ⟨C, X⟩/⟨C, C⟩
+            x(static_cast<Index>(k)) = (p.C.adjoint() * X.block(o, o, r, r)).trace().real() / p.C.squaredNorm();
+        }
+        return x;
+    }
+
+    /// A = MᴴDM + j(GM − MᴴG) of the frame.
+    MatrixXcd lmi_a(const MatrixXcd& D, const MatrixXcd& G) const {
+        MatrixXcd A = M_.adjoint() * D * M_;
+        if (G.size() && G.norm() > 0.0) A += kJ * (G * M_ - M_.adjoint() * G);
+        return 0.5 * (A + A.adjoint());
+    }
+
+    /// λ_max of the pencil (A, D) at x (+inf if D is not positive definite).
+    double lambda(const VectorXd& x) const {
+        MatrixXcd D, G;
+        unpack(x, D, G);
+        const Eigen::LLT<MatrixXcd> ld(D);
+        if (ld.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+        MatrixXcd H = lmi_a(D, G);
+        ld.matrixL().solveInPlace(H);
+        H = ld.matrixL().solve(H.adjoint()).eval();  // L⁻¹ A L⁻ᴴ (A Hermitian)
+        H = 0.5 * (H + H.adjoint()).eval();
+        if (!H.allFinite()) return std::numeric_limits<double>::infinity();
+        return Eigen::SelfAdjointEigenSolver<MatrixXcd>(H, Eigen::EigenvaluesOnly).eigenvalues()(n_ - 1);
+    }
+
+    /// The barrier of {x : tD − A ≻ 0, D ≻ 0, Q_b ≻ 0 on every real block}:
+    /// −log det S − log det D − Σ_b log det Q_b (+inf outside), Q_b = [[ρ D_b, G_b], [G_b, ρ D_b]]
+    /// (Q_b ≻ 0 ⟺ ‖D_b^-½ G_b D_b^-½‖ < ρ: Young's scaled G is bounded, in every frame alike).
+    double barrier(const VectorXd& x, double t) const {
+        MatrixXcd D, G;
+        unpack(x, D, G);
+        const Eigen::LLT<MatrixXcd> ls(t * D - lmi_a(D, G)), ld(D);
+        if (ls.info() != Eigen::Success || ld.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+        double v = 0.0;
+        for (Index i = 0; i < n_; ++i) v -= 2.0 * (std::log(ls.matrixLLT()(i, i).real()) + std::log(ld.matrixLLT()(i, i).real()));
+        for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+            if (!has_g_[bi]) continue;
+            const Eigen::LLT<MatrixXcd> lq(g_bound(D, G, bi));
+            if (lq.info() != Eigen::Success) return std::numeric_limits<double>::infinity();
+            for (Index i = 0; i < lq.matrixLLT().rows(); ++i) v -= 2.0 * std::log(lq.matrixLLT()(i, i).real());
+        }
+        return std::isfinite(v) ? v : std::numeric_limits<double>::infinity();
+    }
+
+    /// Gradient and Hessian of barrier() at (x, t). Returns false if x is not strictly feasible.
+    bool newton_system(const VectorXd& x, double t, VectorXd& g, MatrixXd& H) const {
+        // (the work matrices are members: they keep their size from call to call, so a call
+        // allocates nothing once the first has run — on the 3×3 Fig. 9 problem the
+        // allocations would otherwise cost more than the arithmetic)
+        Work& w = work_;
+        unpack(x, w.D, w.G);
+        w.S.noalias() = t * w.D - lmi_a(w.D, w.G);
+        w.ls.compute(w.S);
+        if (w.ls.info() != Eigen::Success) return false;
+        // Ũ = L_S⁻¹ U, U = [P_1, N_1, P_2, N_2, ...], Γ = ŨᴴŨ
+        w.U.setZero(n_, 2 * n_);
+        for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+            const Index o = off_[bi], r = s_.blocks[bi].size, c = uoff_[bi];
+            w.U.block(o, c, r, r).setIdentity();
+            w.U.middleCols(c + r, r) = M_.adjoint().middleCols(o, r);
+        }
+        w.ls.matrixL().solveInPlace(w.U);
+        w.Gam.noalias() = w.U.adjoint() * w.U;
+        const Index np = nparam();
+        g.resize(np);
+        H.resize(np, np);
+        // W_k = K_k Γ(rows of block k, all), K_k = [[tC, 0], [0, −C]] (D) or [[0, −jC], [jC, 0]] (G):
+        // then tr(K_k Γ_bc K_l Γ_cb) = Σ_ij W_k(i, c_j) W_l(j, b_i)
+        for (std::size_t k = 0; k < params_.size(); ++k) {
+            const Param& p = params_[k];
+            const Index r = s_.blocks[p.block].size, ok = uoff_[p.block];
+            MatrixXcd& W = w.W[k];
+            W.resize(2 * r, 2 * n_);
+            if (p.is_g) {
+                W.topRows(r).noalias() = (-kJ) * p.C * w.Gam.middleRows(ok + r, r);
+                W.bottomRows(r).noalias() = kJ * p.C * w.Gam.middleRows(ok, r);
+            } else {
+                W.topRows(r).noalias() = t * p.C * w.Gam.middleRows(ok, r);
+                W.bottomRows(r).noalias() = -p.C * w.Gam.middleRows(ok + r, r);
+            }
+            g(static_cast<Index>(k)) = -W.middleCols(ok, 2 * r).trace().real();
+        }
+        for (std::size_t k = 0; k < params_.size(); ++k) {
+            const Index rk = s_.blocks[params_[k].block].size, ok = uoff_[params_[k].block];
+            for (std::size_t l = 0; l <= k; ++l) {
+                const Index rl = s_.blocks[params_[l].block].size, ol = uoff_[params_[l].block];
+                double h = 0.0;
+                for (Index i = 0; i < 2 * rk; ++i)
+                    for (Index j = 0; j < 2 * rl; ++j) h += (w.W[k](i, ol + j) * w.W[l](j, ok + i)).real();
+                H(static_cast<Index>(k), static_cast<Index>(l)) = H(static_cast<Index>(l), static_cast<Index>(k)) = h;
             }
         }
-        return f;
+        // −log det D, block by block: the gradient −tr(D_b⁻¹C_k), the Hessian tr(D_b⁻¹C_k D_b⁻¹C_l);
+        // −log det Q_b of every real block: dQ = [[ρC, 0], [0, ρC]] (D) or [[0, C], [C, 0]] (G)
+        for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+            const Index o = off_[bi], r = s_.blocks[bi].size;
+            w.ld.compute(w.D.block(o, o, r, r));
+            if (w.ld.info() != Eigen::Success) return false;
+            w.Dinv[bi] = w.ld.solve(MatrixXcd::Identity(r, r));
+            if (has_g_[bi]) {
+                w.lq.compute(g_bound(w.D, w.G, bi));
+                if (w.lq.info() != Eigen::Success) return false;
+                w.Qinv[bi] = w.lq.solve(MatrixXcd::Identity(2 * r, 2 * r));
+            }
+        }
+        for (std::size_t k = 0; k < params_.size(); ++k) {
+            const Param& p = params_[k];
+            if (!p.is_g) {
+                w.Zd[k].noalias() = w.Dinv[p.block] * p.C;
+                g(static_cast<Index>(k)) -= w.Zd[k].trace().real();
+            }
+            if (has_g_[p.block]) {
+                w.Zq[k].noalias() = w.Qinv[p.block] * dQ_[k];
+                g(static_cast<Index>(k)) -= w.Zq[k].trace().real();
+            }
+            for (std::size_t l = 0; l <= k; ++l) {
+                if (params_[l].block != p.block) continue;
+                double h = 0.0;
+                if (!p.is_g && !params_[l].is_g) h += (w.Zd[k].cwiseProduct(w.Zd[l].transpose())).sum().real();
+                if (has_g_[p.block]) h += (w.Zq[k].cwiseProduct(w.Zq[l].transpose())).sum().real();
+                H(static_cast<Index>(k), static_cast<Index>(l)) += h;
+                if (l != k) H(static_cast<Index>(l), static_cast<Index>(k)) += h;
+            }
+        }
+        return g.allFinite() && H.allFinite();
     }
+
+    /// Moves the frame to the current D (D = I afterwards; the pencil's λ is unchanged).
+    /// Returns false if D is not positive definite.
+    bool reframe() {
+        MatrixXcd D, G;
+        unpack(x_, D, G);
+        MatrixXcd L = MatrixXcd::Zero(n_, n_);
+        for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+            const Index o = off_[bi], r = s_.blocks[bi].size;
+            const Eigen::LLT<MatrixXcd> ld(D.block(o, o, r, r));
+            if (ld.info() != Eigen::Success) return false;
+            L.block(o, o, r, r) = ld.matrixL();
+        }
+        const MatrixXcd Li = L.triangularView<Eigen::Lower>().solve(MatrixXcd::Identity(n_, n_));
+        const MatrixXcd Mn = L.adjoint() * M_ * Li.adjoint();
+        MatrixXcd Gn = Li * G * Li.adjoint();
+        Gn = 0.5 * (Gn + Gn.adjoint()).eval();
+        if (!Mn.allFinite() || !Gn.allFinite()) return false;
+        M_ = Mn;
+        T_ = T_ * L;
+        x_ = pack(MatrixXcd::Identity(n_, n_), Gn);
+        return true;
+    }
+
+    /// Starts from (D, G) given in the current frame (M0's before any reframe) (D positive definite in the structure).
+    bool start_from(const MatrixXcd& D, const MatrixXcd& G) {
+        x_ = pack(D, G);
+        return reframe();
+    }
+
+    /// Q_b ≻ 0 on every real block at x (the bound on Young's scaled G, see kGBound).
+    bool g_feasible(const VectorXd& x) const {
+        MatrixXcd D, G;
+        unpack(x, D, G);
+        for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi)
+            if (has_g_[bi] && Eigen::LLT<MatrixXcd>(g_bound(D, G, bi)).info() != Eigen::Success) return false;
+        return true;
+    }
+
+    /// (D_total, G_total) of x in M0's frame.
+    void scalings(const VectorXd& x, MatrixXcd& D, MatrixXcd& G) const {
+        MatrixXcd Dc, Gc;
+        unpack(x, Dc, Gc);
+        D = T_ * Dc * T_.adjoint();
+        G = T_ * Gc * T_.adjoint();
+    }
+
+    /// The linear constraint of the normalization tr D = n: its coefficients.
+    const VectorXd& trace_coefficients() const { return trace_; }
+
+private:
+    /// Young's scaled G (D^-½ G D^-½ of a real block) is bounded by ρ: where the set
+    /// {λ < t} holds a ray of growing G (the bound still decreasing or flat along it; μ = 0
+    /// problems, real blocks whose G may grow without limit) its centre would run out along the
+    /// ray, losing digits in MᴴDM + j(GM − MᴴG). ρ is far above the G that matters at σ̄(M̃) ~ 1
+    /// (the limit G → ∞ of a block is reached to ~1/ρ² relative).
+    static constexpr double kGBound = 1e3;
+    MatrixXcd g_bound(const MatrixXcd& D, const MatrixXcd& G, std::size_t bi) const {
+        const Index o = off_[bi], r = s_.blocks[bi].size;
+        MatrixXcd Q(2 * r, 2 * r);
+        Q.topLeftCorner(r, r) = kGBound * D.block(o, o, r, r);
+        Q.bottomRightCorner(r, r) = kGBound * D.block(o, o, r, r);
+        Q.topRightCorner(r, r) = G.block(o, o, r, r);
+        Q.bottomLeftCorner(r, r) = G.block(o, o, r, r);
+        return Q;
+    }
+
+    const BlockStructure& s_;
+    Index n_;
+    std::vector<Index> off_;
+    std::vector<Param> params_;
+    VectorXd trace_;
+    std::vector<Index> uoff_;     // block → its first column in U
+    std::vector<bool> has_g_;     // block → real (carries G and Q_b)
+    std::vector<MatrixXcd> dQ_;   // parameter → its term in Q_b
+    struct Work {
+        MatrixXcd D, G, S, U, Gam;
+        Eigen::LLT<MatrixXcd> ls, ld, lq;
+        std::vector<MatrixXcd> W, Zd, Zq, Dinv, Qinv;
+    };
+    mutable Work work_;
+    MatrixXcd M_;  // the frame's matrix
+    MatrixXcd T_;  // accumulated frame change
+    VectorXd x_;
 };
 
 /// β² certified by (D, G) for M (structure already checked): the pencil is evaluated in the
@@ -247,28 +389,30 @@ double certificate_beta2(const MatrixXcd& M, const BlockStructure& s, const Matr
 }
 
 /// Osborne balancing start: diagonal D on the finest groups the structure allows.
-template <class CM>
-VectorXd osborne_start(const ScalingProblem<CM>& P) {
+MatrixXcd osborne_start(const MatrixXcd& M, const BlockStructure& s) {
+    const auto off = offsets(s);
     // groups: each element of a scalar block, each full block as one group
     std::vector<std::pair<Index, Index>> grp;  // (offset, size)
-    for (std::size_t bi = 0; bi < P.s.blocks.size(); ++bi) {
-        const Block& b = P.s.blocks[bi];
+    for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
+        const Block& b = s.blocks[bi];
         if (is_scalar_type(b.type))
-            for (Index a = 0; a < b.size; ++a) grp.push_back({P.off[bi] + a, 1});
+            for (Index a = 0; a < b.size; ++a) grp.push_back({off[bi] + a, 1});
         else
-            grp.push_back({P.off[bi], b.size});
+            grp.push_back({off[bi], b.size});
     }
-    const std::size_t ng = grp.size();
-    MatrixXd m2(static_cast<Index>(ng), static_cast<Index>(ng));
-    for (std::size_t i = 0; i < ng; ++i)
-        for (std::size_t j = 0; j < ng; ++j)
-            m2(static_cast<Index>(i), static_cast<Index>(j)) =
-                P.M.block(grp[i].first, grp[j].first, grp[i].second, grp[j].second).squaredNorm();
-    VectorXd d2 = VectorXd::Ones(static_cast<Index>(ng));  // d_i²
+    const Index ng = static_cast<Index>(grp.size());
+    MatrixXd m2(ng, ng);
+    for (Index i = 0; i < ng; ++i)
+        for (Index j = 0; j < ng; ++j) {
+            const auto& gi = grp[static_cast<std::size_t>(i)];
+            const auto& gj = grp[static_cast<std::size_t>(j)];
+            m2(i, j) = M.block(gi.first, gj.first, gi.second, gj.second).squaredNorm();
+        }
+    VectorXd d2 = VectorXd::Ones(ng);  // d_i²
     for (int sweep = 0; sweep < 40; ++sweep) {
-        for (Index i = 0; i < static_cast<Index>(ng); ++i) {
+        for (Index i = 0; i < ng; ++i) {
             double al = 0.0, be = 0.0;
-            for (Index j = 0; j < static_cast<Index>(ng); ++j) {
+            for (Index j = 0; j < ng; ++j) {
                 if (j == i) continue;
                 al += m2(i, j) / d2(j);
                 be += m2(j, i) * d2(j);
@@ -277,161 +421,147 @@ VectorXd osborne_start(const ScalingProblem<CM>& P) {
         }
         d2 /= d2(0);
     }
-    MatrixXcd D = MatrixXcd::Zero(P.n, P.n);
-    for (std::size_t g = 0; g < ng; ++g)
-        for (Index a = 0; a < grp[g].second; ++a) D(grp[g].first + a, grp[g].first + a) = d2(static_cast<Index>(g));
-    VectorXd th;
-    P.pack(D, MatrixXcd(), th);
-    return th;
+    MatrixXcd D = MatrixXcd::Zero(s.dim(), s.dim());
+    for (Index g = 0; g < ng; ++g) {
+        const auto& gg = grp[static_cast<std::size_t>(g)];
+        for (Index a = 0; a < gg.second; ++a) D(gg.first + a, gg.first + a) = d2(g);
+    }
+    return D;
 }
 
-/// BFGS on the smoothed objective at decreasing temperatures; returns the best exact λ_max.
-template <class CM>
-double minimize_scalings(const ScalingProblem<CM>& P, VectorXd& th, const MuOptions& o, double stop_lam, int& iters,
-                         bool warm_started) {
-    // the best point is judged by λ_max plus its rounding bound (a valid certificate), so the
-    // search cannot drift into a numerically singular D that only looks better. The bound
-    // cannot go below 0: once the certified λ_max is ≤ 0 the search stops (otherwise G grows
-    // without limit on problems with μ = 0, e.g. an imaginary scalar with a real block)
+/// The method of centers (Boyd and El Ghaoui 1993) for the generalized eigenvalue problem
+/// λ* = min λ_max(MᴴDM + j(GM − MᴴG), D) over the scalings: with t above the current λ, x
+/// moves to the analytic centre of {x : tD − A(x) ≻ 0, D ≻ 0} (damped Newton on the barrier,
+/// tr D = n fixed), and t moves to λ(x) + θ (t − λ(x)). The barrier is self-concordant, so the
+/// centring needs a few Newton steps per level; λ − λ* contracts geometrically (about 20
+/// levels from the Osborne start to 1e-9 relative on random 4×4..10×10 mixed problems).
+/// Returns the smallest λ met; (D, G) its scalings in the frame of P's matrix.
+double center_scalings(CenterProblem& P, const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, double stop_lam,
+                       int& iters, MatrixXcd& D, MatrixXcd& G) {
+    // the bound cannot go below 0: once λ ≤ 0 the search stops (otherwise G grows on problems
+    // with μ = 0, e.g. an imaginary scalar with a real block)
     stop_lam = std::max(stop_lam, 0.0);
-    double best_lam, lam_dummy;
-    P.eval(th, 1.0, nullptr, lam_dummy, &best_lam);
-    VectorXd best = th;
-    const Index np = P.nparam;
-    VectorXd g(np), gn(np), p(np), thn(np), sv(np), yv(np), hy(np);
-    MatrixXd Hi(np, np);
-    // temperatures relative to the current λ_max: real μ can lie decades below σ̄(M) (= 1 here)
-    // a warm start (the neighbouring frequency's optimum) skips the coarse smoothing levels,
-    // which would first move it away from the optimum
-    const std::array<double, 8> temps{0.3, 0.1, 3e-2, 1e-2, 3e-3, 1e-3, 1e-4, 1e-5};
-    for (std::size_t ti = warm_started ? 4 : 0; ti < temps.size(); ++ti) {
-        const double rel = temps[ti];
-        if (best_lam <= stop_lam) break;
-        const double tau = rel * std::max(std::abs(best_lam), 1e-14);
-        th = best;
-        double lam;
-        double f = P.eval(th, tau, &g, lam);
-        Hi.setIdentity();
-        int stall = 0;
-        for (int it = 0; it < o.max_bfgs_iterations; ++it) {
+    constexpr double kTheta = 0.25;  // t's step towards λ(x): the new level keeps x strictly inside
+    constexpr double kTol = 1e-9;   // relative gap t − λ at which λ is final (β to ~5e-10)
+    // λ of the iterate steers the method; the best point is judged by its certificate (λ of
+    // the pencil in D's own coordinates plus its rounding allowance, certificate_beta2), so the
+    // search cannot end on a point that only looks better in rounding (G very large)
+    double lam = P.lambda(P.x());
+    if (!std::isfinite(lam)) return lam;
+    P.scalings(P.x(), D, G);
+    double best = certificate_beta2(M, s, D, G);
+    double t = lam + std::max(1e-2 * std::abs(lam), 1e-14);
+    const Index np = P.nparam();
+    VectorXd g(np), rhs(np + 1), x = P.x(), xn(np);
+    MatrixXd H(np, np), K(np + 1, np + 1);
+    const VectorXd& a = P.trace_coefficients();
+    for (int outer = 0; outer < o.max_scaling_iterations && best > stop_lam; ++outer) {
+        x = P.x();
+        double f0 = std::numeric_limits<double>::infinity();  // the barrier at x (t is new)
+        for (int it = 0; it < 50; ++it) {
             ++iters;
-            p.noalias() = -Hi * g;
-            if (g.dot(p) >= 0.0) {
-                Hi.setIdentity();
-                p = -g;
-            }
-            const double gp = g.dot(p);
-            double t = 1.0, fn = 0.0, lamn = 0.0, certn = 0.0;
+            if (!P.newton_system(x, t, g, H)) break;
+            // Newton step on the barrier with tr D fixed: [H a; aᵀ 0] [dx; ν] = [−g; 0]
+            K.setZero();
+            K.topLeftCorner(np, np) = H;
+            K.topRightCorner(np, 1) = a;
+            K.bottomLeftCorner(1, np) = a.transpose();
+            rhs.head(np) = -g;
+            rhs(np) = 0.0;
+            const VectorXd dx = K.partialPivLu().solve(rhs).head(np);
+            const double dec = -g.dot(dx);  // the Newton decrement squared
+            if (!(dec > 1e-14) || !dx.allFinite()) break;
+            // the damped step 1/(1 + δ) of a self-concordant barrier, then backtracking (Armijo)
+            double st = dec > 0.25 ? 1.0 / (1.0 + std::sqrt(dec)) : 1.0;
+            if (!std::isfinite(f0)) f0 = P.barrier(x, t);
             bool ok = false;
+            double f1 = f0;
             for (int ls = 0; ls < 40; ++ls) {
-                thn = th + t * p;
-                fn = P.eval(thn, tau, &gn, lamn, &certn);
-                if (std::isfinite(fn) && fn <= f + 1e-4 * t * gp) {
+                xn = x + st * dx;
+                f1 = P.barrier(xn, t);
+                if (f1 <= f0 - 1e-4 * st * dec) {
                     ok = true;
                     break;
                 }
-                t *= 0.5;
+                st *= 0.5;
             }
             if (!ok) break;
-            sv = thn - th;
-            yv = gn - g;
-            const double sy = sv.dot(yv);
-            if (sy > 1e-14 * sv.norm() * yv.norm()) {
-                // H ← (I − ρ s yᵀ) H (I − ρ y sᵀ) + ρ s sᵀ, expanded as a rank-two update
-                const double rho = 1.0 / sy;
-                hy.noalias() = Hi * yv;
-                const double yhy = yv.dot(hy);
-                Hi.noalias() += (rho * rho * yhy + rho) * (sv * sv.transpose());
-                Hi.noalias() -= rho * (hy * sv.transpose() + sv * hy.transpose());
-            }
-            const double df = f - fn;
-            th = thn;
-            f = fn;
-            g = gn;
-            if (certn < best_lam) {
-                best_lam = certn;
-                best = th;
-            }
-            if (best_lam <= stop_lam) break;
-            // relative to the objective (λ_max is O(1) at the start but may be far below 1 at the end)
-            const double fs = std::max(std::abs(f), 1e-300);
-            stall = (df <= 1e-12 * fs) ? stall + 1 : 0;
-            if (stall >= 3 || g.lpNorm<Eigen::Infinity>() < 1e-12 * fs) break;
+            x = xn;
+            f0 = f1;
+            if (dec < 0.2) break;  // near the centre: enough to move t
         }
+        const double l = P.lambda(x);
+        if (!(l < t)) break;  // no strictly feasible progress
+        P.set_x(x);
+        {
+            MatrixXcd Dk, Gk;
+            P.scalings(x, Dk, Gk);
+            const double ck = certificate_beta2(M, s, Dk, Gk);
+            if (ck < best) {
+                best = ck;
+                D = Dk;
+                G = Gk;
+            }
+        }
+        if (t - l <= kTol * std::max(std::abs(l), 1e-14)) break;
+        t = l + kTheta * (t - l);
+        if (!P.reframe()) break;
     }
-    th = best;
-    return best_lam;
+    return best;
 }
 
-template <class CM>
-MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
-                          const MuUpperBound* warm, double lower_known) {
+MuUpperBound upper_impl_general(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
+                                const MuUpperBound* warm, double lower_known) {
     const Index n = s.dim();
     MuUpperBound r;
-    double sc = Eigen::JacobiSVD<CM>(CM(M)).singularValues()(0);
+    double sc = Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0);
     if (sc == 0.0) {
         r.D = MatrixXcd::Identity(n, n);
         r.G = MatrixXcd::Zero(n, n);
         return r;
     }
     // normalize by σ̄ of the Osborne-balanced matrix (not σ̄(M), which can exceed μ by cond(D)
-    // on a badly scaled M): λ_max is then O(1) at the start whatever the scaling of M
-    VectorXd th;
+    // on a badly scaled M): λ is then O(1) at the start whatever the scaling of M
+    const MatrixXcd D0 = osborne_start(M / sc, s);
     {
-        const CM M1 = M / sc;
-        const ScalingProblem<CM> P1(M1, s, use_g);
-        th = osborne_start(P1);
-        double l1;
-        P1.eval(th, 1.0, nullptr, l1);
+        const CenterProblem P1(M / sc, s, use_g);
+        const double l1 = P1.lambda(P1.pack(D0, MatrixXcd::Zero(n, n)));
         if (std::isfinite(l1) && l1 > 0.0) sc *= std::sqrt(l1);
     }
-    const CM Mn = M / sc;
-    const ScalingProblem<CM> P(Mn, s, use_g);
-    bool warm_used = false;
-    double lam0;
-    P.eval(th, 1.0, nullptr, lam0);
+    const MatrixXcd Mn = M / sc;
+    CenterProblem P(Mn, s, use_g);
+    MatrixXcd Ds = D0, Gs = MatrixXcd::Zero(n, n);
     if (warm && warm->D.rows() == n) {
-        VectorXd tw;
-        const MatrixXcd Gw = warm->G.rows() == n ? MatrixXcd(warm->G / sc) : MatrixXcd();
-        if (P.pack(warm->D, Gw, tw)) {
-            double lw;
-            P.eval(tw, 1.0, nullptr, lw);
-            if (lw < lam0) {
-                th = tw;
-                // near the optimum only if it is a certificate of the same kind (not G = 0 for a mixed bound)
-                warm_used = !use_g || (Gw.size() > 0 && Gw.norm() > 0.0);
-            }
+        const MatrixXcd Gw = (use_g && warm->G.rows() == n) ? MatrixXcd(warm->G / sc) : MatrixXcd::Zero(n, n);
+        // a warm certificate is used if it is a valid start in this structure and starts lower
+        const double lw = P.lambda(P.pack(warm->D, Gw)), l0 = P.lambda(P.pack(D0, Gs));
+        if (std::isfinite(lw) && lw < l0 && P.g_feasible(P.pack(warm->D, Gw))) {
+            Ds = warm->D;
+            Gs = Gw;
         }
     }
-    const VectorXd th_start = th;
+    if (!P.start_from(Ds, Gs) && !P.start_from(D0, MatrixXcd::Zero(n, n)))
+        throw NumericalFailure("mu upper bound: no positive definite starting scaling");
     const double lk = lower_known / sc;
     const double stop = lower_known > 0.0 ? lk * lk * (1.0 + o.gap_tol) * (1.0 + o.gap_tol) : -1e300;
     int iters = 0;
-    double lam = minimize_scalings(P, th, o, stop, iters, warm_used);
-    // restarts (fresh BFGS metric, temperatures relative to the new λ_max) while they pay off
-    for (int rs = 0; rs < 3 && lam > stop; ++rs) {
-        const double before = lam;
-        lam = minimize_scalings(P, th, o, stop, iters, warm_used);
-        if (!(lam < before - 1e-3 * std::abs(before))) break;
-    }
-    auto certificate = [&](const VectorXd& x) {
-        CM L, Gt;
-        P.unpack(x, L, Gt);
+    MatrixXcd Db, Gb;
+    const double lam = center_scalings(P, Mn, s, o, stop, iters, Db, Gb);
+    if (!std::isfinite(lam)) throw NumericalFailure("mu upper bound: the starting scalings give no finite bound");
+    auto certificate = [&](const MatrixXcd& D, const MatrixXcd& G) {
         // (D, G) and c (D, G) certify the same β: normalize so that max diag D = 1
-        const CM D = L * L.adjoint();
-        const CM G = L * Gt * L.adjoint();
         const double dmax = D.diagonal().real().maxCoeff();
-        r.D = MatrixXcd(D) / dmax;
-        r.G = sc * MatrixXcd(G) / dmax;
+        r.D = D / dmax;
+        r.G = sc * G / dmax;
         r.D = 0.5 * (r.D + r.D.adjoint()).eval();
         r.G = 0.5 * (r.G + r.G.adjoint()).eval();
         // the bound is the independent evaluation of the returned certificate (the same
         // routine as mu_upper_from_certificate), not the optimizer's value
         return certificate_beta2(M, s, r.D, r.G);
     };
-    double b2 = certificate(th);
+    double b2 = certificate(Db, Gb);
     // a D that the evaluation cannot factor (numerically singular): the start certificate
-    if (!std::isfinite(b2)) b2 = certificate(th_start);
+    if (!std::isfinite(b2)) b2 = certificate(D0, MatrixXcd::Zero(n, n));
     if (!std::isfinite(b2)) throw NumericalFailure("mu upper bound: the scalings found do not give a finite certificate");
     r.bound = std::sqrt(std::max(b2, 0.0));
     {
@@ -447,7 +577,7 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
                                    " does not verify by the independent sigma-max test (excess " + std::to_string(v) +
                                    " allowances); refused");
     }
-    r.lmi_max_eig = sc * sc * (lam - std::max(lam, 0.0));
+    r.lmi_max_eig = sc * sc * std::min(lam, 0.0);
     r.iterations = iters;
     return r;
 }
@@ -456,8 +586,7 @@ MuUpperBound upper_impl_t(const MatrixXcd& M, const BlockStructure& s, bool use_
 
 MuUpperBound mu_detail::upper_impl(const MatrixXcd& M, const BlockStructure& s, bool use_g, const MuOptions& o,
                         const MuUpperBound* warm, double lower_known) {
-    if (s.dim() <= kSmall) return upper_impl_t<SmallCMat>(M, s, use_g, o, warm, lower_known);
-    return upper_impl_t<MatrixXcd>(M, s, use_g, o, warm, lower_known);
+    return upper_impl_general(M, s, use_g, o, warm, lower_known);
 }
 
 MuUpperBound mu_upper_mixed(const MatrixXcd& M, const BlockStructure& s, const MuOptions& o, const MuUpperBound* warm,
