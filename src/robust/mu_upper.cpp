@@ -111,7 +111,25 @@ public:
             }
             dQ_.push_back(dQ);
         }
-        work_.W.resize(params_.size());
+        // the terms of K_k (see newton_system): kind 0 is scaled by t at each call
+        for (const Param& p : params_) {
+            const Index r = s.blocks[p.block].size, o = uoff_[p.block];
+            std::vector<Term> tk;
+            for (Index a = 0; a < r; ++a)
+                for (Index e = 0; e < r; ++e) {
+                    const cd v = p.C(a, e);
+                    if (v == 0.0) continue;
+                    if (p.is_g) {
+                        tk.push_back({o + a, o + r + e, -kJ * v, 1});
+                        tk.push_back({o + r + a, o + e, kJ * v, 1});
+                    } else {
+                        tk.push_back({o + a, o + e, v, 0});
+                        tk.push_back({o + r + a, o + r + e, -v, 1});
+                    }
+                }
+            terms_.push_back(tk);
+        }
+        work_.terms.resize(params_.size());
         work_.Zd.resize(params_.size());
         work_.Zq.resize(params_.size());
         work_.Dinv.resize(s.blocks.size());
@@ -209,32 +227,26 @@ public:
         const Index np = nparam();
         g.resize(np);
         H.resize(np, np);
-        // W_k = K_k Γ(rows of block k, all), K_k = [[tC, 0], [0, −C]] (D) or [[0, −jC], [jC, 0]] (G):
-        // then tr(K_k Γ_bc K_l Γ_cb) = Σ_ij W_k(i, c_j) W_l(j, b_i)
+        // K_k = [[tC, 0], [0, −C]] (D) or [[0, −jC], [jC, 0]] (G) is a sum of a few terms
+        // α e_i e_jᴴ (two for a diagonal C, four otherwise), so
+        //   g_k = −Re tr(K_k Γ_bb) = −Re Σ α Γ(j, i),
+        //   H_kl = Re tr(K_k Γ_bc K_l Γ_cb) = Re Σ_(i,j,α)∈k Σ_(p,q,β)∈l α β Γ(j, p) Γ(q, i)
+        // (indices into U's columns): at most 16 products per pair whatever the block size
         for (std::size_t k = 0; k < params_.size(); ++k) {
-            const Param& p = params_[k];
-            const Index r = s_.blocks[p.block].size, ok = uoff_[p.block];
-            MatrixXcd& W = w.W[k];
-            W.resize(2 * r, 2 * n_);
-            if (p.is_g) {
-                W.topRows(r).noalias() = (-kJ) * p.C * w.Gam.middleRows(ok + r, r);
-                W.bottomRows(r).noalias() = kJ * p.C * w.Gam.middleRows(ok, r);
-            } else {
-                W.topRows(r).noalias() = t * p.C * w.Gam.middleRows(ok, r);
-                W.bottomRows(r).noalias() = -p.C * w.Gam.middleRows(ok + r, r);
-            }
-            g(static_cast<Index>(k)) = -W.middleCols(ok, 2 * r).trace().real();
+            std::vector<Term>& tk = w.terms[k];
+            tk.clear();
+            for (const Term& e : terms_[k]) tk.push_back({e.i, e.j, e.kind == 0 ? t * e.a : e.a, 0});
+            cd gk = 0.0;
+            for (const Term& e : tk) gk += e.a * w.Gam(e.j, e.i);
+            g(static_cast<Index>(k)) = -gk.real();
         }
-        for (std::size_t k = 0; k < params_.size(); ++k) {
-            const Index rk = s_.blocks[params_[k].block].size, ok = uoff_[params_[k].block];
+        for (std::size_t k = 0; k < params_.size(); ++k)
             for (std::size_t l = 0; l <= k; ++l) {
-                const Index rl = s_.blocks[params_[l].block].size, ol = uoff_[params_[l].block];
                 double h = 0.0;
-                for (Index i = 0; i < 2 * rk; ++i)
-                    for (Index j = 0; j < 2 * rl; ++j) h += (w.W[k](i, ol + j) * w.W[l](j, ok + i)).real();
+                for (const Term& e : w.terms[k])
+                    for (const Term& f : w.terms[l]) h += (e.a * f.a * w.Gam(e.j, f.i) * w.Gam(f.j, e.i)).real();
                 H(static_cast<Index>(k), static_cast<Index>(l)) = H(static_cast<Index>(l), static_cast<Index>(k)) = h;
             }
-        }
         // −log det D, block by block: the gradient −tr(D_b⁻¹C_k), the Hessian tr(D_b⁻¹C_k D_b⁻¹C_l);
         // −log det Q_b of every real block: dQ = [[ρC, 0], [0, ρC]] (D) or [[0, C], [C, 0]] (G)
         for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
@@ -293,6 +305,43 @@ public:
         return true;
     }
 
+    /// The predictor of center_scalings: with Dk the last level's change of D (block
+    /// diagonal, positive definite, in the frame before the last reframe), tries D = Dk^s in
+    /// the current frame, s = 1, 2, 4, ... (G = D^½ G̃ D^½ keeps Young's scaled G̃ of the frame,
+    /// then (D, G) scaled to tr D = n), and moves x to the best point while λ keeps falling.
+    /// Returns the λ of the point moved to (lam if none is better).
+    double extrapolate(const MatrixXcd& Dk, double lam) {
+        MatrixXcd D0, G0;
+        unpack(x_, D0, G0);
+        std::vector<Eigen::SelfAdjointEigenSolver<MatrixXcd>> es;
+        for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+            const Index o = off_[bi], r = s_.blocks[bi].size;
+            es.emplace_back(Dk.block(o, o, r, r));
+            if (es.back().info() != Eigen::Success || !(es.back().eigenvalues()(0) > 0.0)) return lam;
+        }
+        double best = lam;
+        VectorXd xb;
+        for (double sp = 1.0; sp <= 64.0; sp *= 2.0) {
+            MatrixXcd D = MatrixXcd::Zero(n_, n_), Dh = MatrixXcd::Zero(n_, n_);
+            for (std::size_t bi = 0; bi < s_.blocks.size(); ++bi) {
+                const Index o = off_[bi], r = s_.blocks[bi].size;
+                const VectorXd& ev = es[bi].eigenvalues();
+                const MatrixXcd& V = es[bi].eigenvectors();
+                D.block(o, o, r, r) = V * ev.array().pow(sp).matrix().asDiagonal() * V.adjoint();
+                Dh.block(o, o, r, r) = V * ev.array().pow(0.5 * sp).matrix().asDiagonal() * V.adjoint();
+            }
+            const double c = static_cast<double>(n_) / D.trace().real();
+            if (!std::isfinite(c) || !(c > 0.0)) break;
+            const VectorXd xs = pack(c * D, c * (Dh * G0 * Dh));
+            const double ls = lambda(xs);
+            if (!(ls < best)) break;
+            best = ls;
+            xb = xs;
+        }
+        if (xb.size()) x_ = xb;
+        return best;
+    }
+
     /// Starts from (D, G) given in the current frame (M0's before any reframe) (D positive definite in the structure).
     bool start_from(const MatrixXcd& D, const MatrixXcd& G) {
         x_ = pack(D, G);
@@ -344,10 +393,17 @@ private:
     std::vector<Index> uoff_;     // block → its first column in U
     std::vector<bool> has_g_;     // block → real (carries G and Q_b)
     std::vector<MatrixXcd> dQ_;   // parameter → its term in Q_b
+    struct Term {
+        Index i, j;  // columns of U
+        cd a;
+        int kind;    // 0: a is multiplied by t
+    };
+    std::vector<std::vector<Term>> terms_;  // parameter → the terms of its K_k
     struct Work {
         MatrixXcd D, G, S, U, Gam;
         Eigen::LLT<MatrixXcd> ls, ld, lq;
-        std::vector<MatrixXcd> W, Zd, Zq, Dinv, Qinv;
+        std::vector<MatrixXcd> Zd, Zq, Dinv, Qinv;
+        std::vector<std::vector<Term>> terms;
     };
     mutable Work work_;
     MatrixXcd M_;  // the frame's matrix
@@ -505,7 +561,15 @@ double center_scalings(CenterProblem& P, const MatrixXcd& M, const BlockStructur
         }
         if (t - l <= kTol * std::max(std::abs(l), 1e-14)) break;
         t = l + kTheta * (t - l);
+        MatrixXcd Dk, Gk;
+        P.unpack(x, Dk, Gk);  // this level's change of D, in the frame it started from
         if (!P.reframe()) break;
+        // predictor: where the optimum lies at a very ill-conditioned D (μ far below σ̄(M), a
+        // block whose d tends to 0), the centres walk there by a bounded factor per level; so
+        // the level's change of D is repeated (D^s in the new frame, s = 2, 4, 8, ..., Young's
+        // scaled G kept) while λ falls, and the next centring starts from the best such point
+        const double lp = P.extrapolate(Dk, l);
+        if (lp < l) t = lp + (t - l);
     }
     return best;
 }
