@@ -101,14 +101,14 @@ void slicot(const MuProblem& p) {
 // Recorded reference (no libslicot in this build): Debian bookworm libslicot-dev
 // 5.0+20101122-4 (reference BLAS/LAPACK), linked into this bench (DOBSHAPE_HAVE_SLICOT) and
 // timed by the same runner on the same matrices, one after the other, on the development
-// machine (2 cores shared with other jobs, load average ~4.5): median per call.
+// machine (2 cores, the other core compiling): median per call; the two bounds agree to ~1e-9.
 struct PrintReference {
     PrintReference() {
         std::fprintf(stderr,
                      "bench_mu: libslicot not found, AB13MD not timed here. Recorded side by side (libslicot-dev "
-                     "5.0, same runner, same matrices, loaded 2-core machine), AB13MD vs mu_upper_*: example "
-                     "21.7 vs 19.0 ms; random mixed n = 4: 10.8 vs 19.6 ms, 6: 22.7 vs 59.7 ms, 8: 47.9 vs 73.0 ms, "
-                     "10: 76.9 vs 164 ms per call.\n");
+                     "5.0, same runner, same matrices, 2-core machine), AB13MD vs mu_upper_*: example "
+                     "2.21 vs 0.70 ms; random mixed n = 4: 1.09 vs 0.49 ms, 6: 2.35 vs 1.37 ms, 8: 5.48 vs 1.91 ms, "
+                     "10: 9.50 vs 4.19 ms per call.\n");
     }
 } print_reference;
 #endif
