@@ -102,7 +102,7 @@ TEST_CASE("mu of one repeated real scalar is the largest real eigenvalue magnitu
     // lower: the real eigenvalue -5 of M, computed by a 4x4 eigensolver (cond(T) ~ 10)
     CHECK(b.lower.bound == Approx(5.0).epsilon(1e-10));
     check_lower_certificate(M, s, b.lower);
-    // the D-G bound is lossless for one (repeated) real block; the smoothed optimization stops
+    // the D-G bound is lossless for one (repeated) real block; the optimization stops
     // at a relative gap of gap_tol = 1e-4 from the known lower bound
     CHECK(b.upper.bound >= b.lower.bound * (1.0 - 1e-12));
     CHECK(b.upper.bound <= 5.0 * (1.0 + 2e-4));
