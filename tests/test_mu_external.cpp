@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
@@ -379,4 +380,46 @@ TEST_CASE("mu = 0 certificates stay finite: M = 6.78j with one real scalar", "[m
     CHECK(b3.lower.bound == 0.0);
     check_upper_certificate(M3, s3, b3.upper);
     CHECK(b3.upper.bound <= 1e-3 * Eigen::JacobiSVD<MatrixXcd>(M3).singularValues()(0));
+}
+
+TEST_CASE("mixed upper bound equals SLICOT AB13MD's on seeded random problems", "[mu]") {
+    // tests/data/mu/ab13md_random.txt: 24 random complex matrices (3x3 to 8x8; alternating,
+    // all-real and random patterns of real and complex 1x1 scalars) and the bound SLICOT AB13MD
+    // computed for each (see tests/data/mu/README.md). Both compute the same D-G bound; ours
+    // was measured within 4.2e-9 relative of AB13MD's on such problems (either side: both stop
+    // short of the infimum by their own tolerances), so 1e-7, 25x that
+    std::ifstream in(std::string(DOBSHAPE_SOURCE_DIR) + "/tests/data/mu/ab13md_random.txt");
+    REQUIRE(in.good());
+    std::string line;
+    int cases = 0;
+    double worst = 0.0;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::istringstream head(line);
+        Index n = 0;
+        std::string codes;
+        double ab = 0.0;
+        head >> n >> codes >> ab;
+        REQUIRE(n == static_cast<Index>(codes.size()));
+        MatrixXcd M(n, n);
+        for (Index i = 0; i < n; ++i) {
+            REQUIRE(std::getline(in, line));
+            std::istringstream row(line);
+            for (Index j = 0; j < n; ++j) {
+                double re = 0.0, im = 0.0;
+                row >> re >> im;
+                M(i, j) = cd(re, im);
+            }
+            REQUIRE(!row.fail());
+        }
+        const BlockStructure s = scalars(codes);
+        const MuUpperBound u = mu_upper_mixed(M, s);
+        INFO("case " << cases << ": " << codes << ", AB13MD " << ab << ", ours " << u.bound);
+        CHECK(std::abs(u.bound / ab - 1.0) <= 1e-7);
+        check_upper_certificate(M, s, u);
+        worst = std::max(worst, std::abs(u.bound / ab - 1.0));
+        ++cases;
+    }
+    CHECK(cases == 24);
+    WARN("worst relative difference to AB13MD: " << worst);
 }
