@@ -566,7 +566,7 @@ double center_scalings(CenterProblem& P, const MatrixXcd& M, const BlockStructur
         if (!P.reframe()) break;
         // predictor: where the optimum lies at a very ill-conditioned D (μ far below σ̄(M), a
         // block whose d tends to 0), the centres walk there by a bounded factor per level; so
-        // the level's change of D is repeated (D^s in the new frame, s = 2, 4, 8, ..., Young's
+        // the level's change of D is repeated (Dk^s in the new frame, s = 1, 2, 4, ..., Young's
         // scaled G kept) while λ falls, and the next centring starts from the best such point
         const double lp = P.extrapolate(Dk, l);
         if (lp < l) t = lp + (t - l);
