@@ -95,9 +95,7 @@ public:
         for (std::size_t bi = 0; bi < s.blocks.size(); ++bi) {
             uoff_.push_back(c);
             c += 2 * s.blocks[bi].size;
-            bool hg = false;
-            for (const Param& p : params_) hg = hg || (p.block == bi && p.is_g);
-            has_g_.push_back(hg);
+            has_g_.push_back(use_g && s.blocks[bi].type == BlockType::RealScalar);
         }
         for (const Param& p : params_) {
             const Index r = s.blocks[p.block].size;
@@ -578,19 +576,21 @@ MuUpperBound upper_impl_general(const MatrixXcd& M, const BlockStructure& s, boo
                                 const MuUpperBound* warm, double lower_known) {
     const Index n = s.dim();
     MuUpperBound r;
-    double sc = Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0);
-    if (sc == 0.0) {
+    const double smax = Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0);
+    if (smax == 0.0) {
         r.D = MatrixXcd::Identity(n, n);
         r.G = MatrixXcd::Zero(n, n);
         return r;
     }
-    // normalize by σ̄ of the Osborne-balanced matrix (not σ̄(M), which can exceed μ by cond(D)
-    // on a badly scaled M): λ is then O(1) at the start whatever the scaling of M
-    const MatrixXcd D0 = osborne_start(M / sc, s);
+    // normalize by σ̄ of the Osborne-balanced matrix D0^½ M D0^-½ (D0 is diagonal; not σ̄(M),
+    // which can exceed μ by cond(D) on a badly scaled M): λ is then O(1) at the start whatever
+    // the scaling of M
+    const MatrixXcd D0 = osborne_start(M / smax, s);
+    double sc = smax;
     {
-        const CenterProblem P1(M / sc, s, use_g);
-        const double l1 = P1.lambda(P1.pack(D0, MatrixXcd::Zero(n, n)));
-        if (std::isfinite(l1) && l1 > 0.0) sc *= std::sqrt(l1);
+        const VectorXd dh = D0.diagonal().real().cwiseSqrt();
+        const double sb = Eigen::JacobiSVD<MatrixXcd>(dh.asDiagonal() * M * dh.cwiseInverse().asDiagonal()).singularValues()(0);
+        if (std::isfinite(sb) && sb > 0.0) sc = sb;
     }
     const MatrixXcd Mn = M / sc;
     CenterProblem P(Mn, s, use_g);
@@ -598,8 +598,9 @@ MuUpperBound upper_impl_general(const MatrixXcd& M, const BlockStructure& s, boo
     if (warm && warm->D.rows() == n) {
         const MatrixXcd Gw = (use_g && warm->G.rows() == n) ? MatrixXcd(warm->G / sc) : MatrixXcd::Zero(n, n);
         // a warm certificate is used if it is a valid start in this structure and starts lower
-        const double lw = P.lambda(P.pack(warm->D, Gw)), l0 = P.lambda(P.pack(D0, Gs));
-        if (std::isfinite(lw) && lw < l0 && P.g_feasible(P.pack(warm->D, Gw))) {
+        const VectorXd xw = P.pack(warm->D, Gw);
+        const double lw = P.lambda(xw), l0 = P.lambda(P.pack(D0, Gs));
+        if (std::isfinite(lw) && lw < l0 && P.g_feasible(xw)) {
             Ds = warm->D;
             Gs = Gw;
         }
@@ -633,8 +634,7 @@ MuUpperBound upper_impl_general(const MatrixXcd& M, const BlockStructure& s, boo
         // mu_upper_certificate_check (at the bound, or for a bound 0 at 1e-12 σ̄(M) — the bound 0 is
         // then verified to that absolute resolution); a certificate that does not verify is
         // refused, never returned
-        const double sm = Eigen::JacobiSVD<MatrixXcd>(M).singularValues()(0);
-        const double beta = std::max(r.bound, 1e-12 * sm);
+        const double beta = std::max(r.bound, 1e-12 * smax);
         const double v = mu_upper_certificate_check(M, s, r.D, r.G, beta);
         if (!(v <= 1.0))
             throw NumericalFailure("mu upper bound: the certificate of the bound " + std::to_string(r.bound) +
