@@ -167,6 +167,18 @@ target_compile_options(dobshape_tests PRIVATE ${DOBSHAPE_WARNINGS})
 # Catch2's own main (the test runner, no test code) at -O1: 37 s of user time instead of 56 s
 # at -O3 (README "Build times"); the test units themselves stay at -O3.
 set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES COMPILE_OPTIONS "-O1")
+# Unity build of the tests (README "Build times"): the test files are compiled in batches of
+# DOBSHAPE_TEST_BATCH, so that Catch2's and Eigen's templates they share are instantiated once
+# per batch. Constants the files share come from tests/test_constants.hpp (a using-declaration
+# may be repeated, a definition may not); file-local helpers have names of their own.
+# -DDOBSHAPE_TEST_UNITY=OFF compiles each file alone (both build warning-free).
+option(DOBSHAPE_TEST_UNITY "Compile the test files in batches (unity build)" ON)
+set(DOBSHAPE_TEST_BATCH 6 CACHE STRING "Test files per unity batch")
+if(DOBSHAPE_TEST_UNITY)
+  set_target_properties(dobshape_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${DOBSHAPE_TEST_BATCH})
+  # Catch2's main defines CATCH_CONFIG_MAIN and is built at -O1: alone.
+  set_source_files_properties(${CMAKE_SOURCE_DIR}/tests/main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+endif()
 list(APPEND CMAKE_MODULE_PATH ${Catch2_DIR})
 include(Catch)
 catch_discover_tests(dobshape_tests)

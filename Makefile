@@ -18,6 +18,12 @@ ifeq ($(CI),true)
 CMAKE_FLAGS += -DDOBSHAPE_WERROR=ON
 endif
 
+# Ninja (Debian ninja-build, installed by .ci/deps.sh) schedules the units of every target
+# together: a generator's units compile while the library's last ones do, where CMake's
+# Makefiles build one target after the other (README "Build times"). Unix Makefiles without it.
+# A build tree keeps the generator it was configured with.
+GENERATOR ?= $(if $(shell command -v ninja 2>/dev/null),Ninja,Unix Makefiles)
+
 BIN     := $(BUILD)/bin
 DATA    := $(BUILD)/data
 CLAIMS  := $(BUILD)/claims
@@ -49,7 +55,7 @@ deps:
 
 $(BUILD)/CMakeCache.txt:
 	@.ci/deps.sh --check || .ci/deps.sh
-	$(CMAKE) -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+	$(CMAKE) -S . -B $(BUILD) -G "$(GENERATOR)" -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 
 build: $(BUILD)/CMakeCache.txt
 	@.ci/deps.sh --check || .ci/deps.sh

@@ -3,7 +3,7 @@
 #   .ci/deps.sh          install what is missing (as root: apt-get; otherwise prints the command)
 #   .ci/deps.sh --check  exit 1 if something is missing, print nothing else
 set -euo pipefail
-PKGS=(g++ cmake make pkgconf libeigen3-dev catch2 gnuplot-nox doxygen graphviz libjs-mathjax libcli11-dev nlohmann-json3-dev
+PKGS=(g++ cmake make ninja-build pkgconf libeigen3-dev catch2 gnuplot-nox doxygen graphviz libjs-mathjax libcli11-dev nlohmann-json3-dev
       python3 chromium)
 missing=()
 for p in "${PKGS[@]}"; do

@@ -12,6 +12,7 @@
 #include "analysis/hinf_norm.hpp"
 #include "linalg/dense.hpp"
 #include "matchers.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
@@ -19,9 +20,9 @@ using cld = std::complex<long double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = std::numbers::pi;
+using dobshape::test::kEps;
+using dobshape::test::kInf;
+using dobshape::test::kPi;
 
 // The paper's plant G_x = k wn^2 / (s^2 + 2 zeta wn s + wn^2).
 constexpr double kK = 7.708, kWn = 510.5, kZeta = 0.0035;
@@ -46,7 +47,7 @@ MatrixXd blkdiag(const MatrixXd& X, const MatrixXd& Y) {
 }
 
 /// Parallel connection G1 + G2 (same inputs, outputs summed).
-StateSpace parallel(const StateSpace& s1, const StateSpace& s2) {
+StateSpace parallel_ref(const StateSpace& s1, const StateSpace& s2) {
     MatrixXd B(s1.nx() + s2.nx(), s1.nu()), C(s1.ny(), s1.nx() + s2.nx());
     B << s1.B, s2.B;
     C << s1.C, s2.C;
@@ -54,7 +55,7 @@ StateSpace parallel(const StateSpace& s1, const StateSpace& s2) {
 }
 
 /// Block-diagonal append diag(G1, G2).
-StateSpace append(const StateSpace& s1, const StateSpace& s2) {
+StateSpace append_ref(const StateSpace& s1, const StateSpace& s2) {
     return StateSpace(blkdiag(s1.A, s2.A), blkdiag(s1.B, s2.B), blkdiag(s1.C, s2.C), blkdiag(s1.D, s2.D));
 }
 
@@ -176,7 +177,7 @@ TEST_CASE("freqresp: lightly damped second-order section against closed form", "
 
 TEST_CASE("freqresp: stiff block-diagonal model against closed form per channel", "[analysis][freqresp]") {
     // Poles at 0.1 and 1.2e7 rad/s together with the lightly damped resonance.
-    const StateSpace sys = append(append(lowpass(0.1, 100.0), lowpass(1.2e7, 3.0)), resonance(kK, kWn, kZeta));
+    const StateSpace sys = append_ref(append_ref(lowpass(0.1, 100.0), lowpass(1.2e7, 3.0)), resonance(kK, kWn, kZeta));
     const auto w = logspace(-3.0, 9.0, 121);
     const auto G = freqresp(sys, w);
     for (std::size_t k = 0; k < w.size(); ++k) {
@@ -337,14 +338,14 @@ TEST_CASE("hinf_norm: MIMO model against a refined dense grid", "[analysis][hinf
 TEST_CASE("hinf_norm: stiff model (poles 0.1, 1.2e7 rad/s and the resonance)", "[analysis][hinf]") {
     const double peak = kK / (2.0 * kZeta * std::sqrt(1.0 - kZeta * kZeta));  // 1101.16
     SECTION("block diagonal, resonance dominates: closed form") {
-        const StateSpace sys = append(append(lowpass(0.1, 100.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
+        const StateSpace sys = append_ref(append_ref(lowpass(0.1, 100.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
         const auto r = hinf_norm(sys);
         REQUIRE(r.ok);
         CHECK_THAT(r.norm, Catch::Matchers::WithinRel(peak, 1e-9));  // as for the plant alone
         CHECK_THAT(r.peak_frequency, Catch::Matchers::WithinRel(kWn * std::sqrt(1.0 - 2.0 * kZeta * kZeta), 1e-7));
     }
     SECTION("block diagonal, slow mode dominates: DC gain") {
-        const StateSpace sys = append(append(lowpass(0.1, 2000.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
+        const StateSpace sys = append_ref(append_ref(lowpass(0.1, 2000.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
         const auto r = hinf_norm(sys);
         REQUIRE(r.ok);
         // G(0) of the 0.1 rad/s low pass is 2000 up to a few roundings
@@ -352,7 +353,7 @@ TEST_CASE("hinf_norm: stiff model (poles 0.1, 1.2e7 rad/s and the resonance)", "
         CHECK(r.peak_frequency == 0.0);
     }
     SECTION("parallel (one SISO channel) against a refined dense grid") {
-        const StateSpace sys = parallel(parallel(lowpass(0.1, 300.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
+        const StateSpace sys = parallel_ref(parallel_ref(lowpass(0.1, 300.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
         const HinfNormOptions opts;
         const auto r = hinf_norm(sys, opts);
         REQUIRE(r.ok);
@@ -364,7 +365,7 @@ TEST_CASE("hinf_norm: stiff model (poles 0.1, 1.2e7 rad/s and the resonance)", "
         // The hard case for the imaginary-axis test: without the block structure the crossings
         // near 510 rad/s are computed with |Re| ~ 44 sqrt(eps)|lambda|. The iteration alone
         // (no polish) must still certify the norm.
-        const StateSpace s0 = parallel(parallel(lowpass(0.1, 300.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
+        const StateSpace s0 = parallel_ref(parallel_ref(lowpass(0.1, 300.0), lowpass(1.2e7, 50.0)), resonance(kK, kWn, kZeta));
         std::mt19937 gen(7);
         std::uniform_real_distribution<double> u(-1.0, 1.0);
         MatrixXd R(4, 4);

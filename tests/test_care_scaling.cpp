@@ -18,13 +18,14 @@
 #include "lti/transfer_function.hpp"
 #include "synthesis/loop_shaping.hpp"
 #include "synthesis/ncf.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using dobshape::test::kEps;
 
 struct Plant {
     StateSpace G, W1, W2;

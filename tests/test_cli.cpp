@@ -27,6 +27,7 @@
 #include "synthesis/dob.hpp"
 #include "synthesis/loop_shaping.hpp"
 #include "verify/checks.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using json = nlohmann::json;
@@ -56,8 +57,8 @@ json paper_spec(bool dob_channel) {
     return j;
 }
 
-const std::string kSrc = DOBSHAPE_SOURCE_DIR;
-const std::string kCli = DOBSHAPE_CLI_PATH;
+using dobshape::test::kCli;
+using dobshape::test::kSrc;
 
 }  // namespace
 

@@ -22,6 +22,7 @@
 #include "io/spec.hpp"
 #include "lti/discretize.hpp"
 #include "lti/transfer_function.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using json = nlohmann::json;
@@ -29,7 +30,7 @@ using cd = std::complex<double>;
 
 namespace {
 
-const std::string kSrc = DOBSHAPE_SOURCE_DIR;
+using dobshape::test::kSrc;
 const std::string kExample = kSrc + "/examples/discrete_servo.json";
 
 using test::RunResult;  // tests/cli_harness.hpp
@@ -54,7 +55,7 @@ json discrete_servo_spec() {
 }
 
 /// The shared runner, its stderr file named "disc_" + tag (as before).
-RunResult run_cli(const std::string& args, const std::string& tag) { return test::run_cli(args, "disc_" + tag); }
+RunResult run_disc(const std::string& args, const std::string& tag) { return test::run_cli(args, "disc_" + tag); }
 
 using TempDir = test::ScratchDir;  // tests/cli_harness.hpp
 
@@ -176,19 +177,19 @@ TEST_CASE("design/report/export on the discrete example: designed and verified i
 
     // the CLI: design, export (JSON and C header), report
     TempDir dir("cli", "dobshape_disc_");
-    REQUIRE(run_cli("design '" + kExample + "' --out '" + (dir / "r.json") + "'", "design").status == 0);
+    REQUIRE(run_disc("design '" + kExample + "' --out '" + (dir / "r.json") + "'", "design").status == 0);
     const json rj = json::parse(slurp(dir / "r.json"));
     CHECK(rj["formula"].get<std::string>().rfind("SB10KD", 0) == 0);
-    REQUIRE(run_cli("export '" + kExample + "' --format json --out '" + (dir / "e.json") + "'", "export").status == 0);
+    REQUIRE(run_disc("export '" + kExample + "' --format json --out '" + (dir / "e.json") + "'", "export").status == 0);
     const json ej = json::parse(slurp(dir / "e.json"));
     CHECK(ej["discretization"].get<std::string>().rfind("none", 0) == 0);
     CHECK(ej["sample_time_s"].get<double>() == Ts);
-    REQUIRE(run_cli("export '" + kExample + "' --format c-header --out '" + (dir / "e.h") + "'", "header").status == 0);
+    REQUIRE(run_disc("export '" + kExample + "' --format c-header --out '" + (dir / "e.h") + "'", "header").status == 0);
     CHECK(slurp(dir / "e.h").find("Discretization: none (designed in discrete time)") != std::string::npos);
-    const RunResult pw = run_cli("export '" + kExample + "' --format json --prewarp-hz 100 --out '" + (dir / "p.json") + "'", "pw");
+    const RunResult pw = run_disc("export '" + kExample + "' --format json --prewarp-hz 100 --out '" + (dir / "p.json") + "'", "pw");
     CHECK(pw.status == 2);
     CHECK(pw.err.find("prewarping does not apply") != std::string::npos);
-    REQUIRE(run_cli("report '" + kExample + "' --out '" + (dir / "rep") + "'", "report").status == 0);
+    REQUIRE(run_disc("report '" + kExample + "' --out '" + (dir / "rep") + "'", "report").status == 0);
     // the report's frequency grid ends at Nyquist
     std::istringstream ls(slurp(dir / "rep/loop_shapes.dat"));
     std::string line;

@@ -20,6 +20,7 @@
 #include "io/spec.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/loop_shaping.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using json = nlohmann::json;
@@ -31,7 +32,7 @@ using test::RunResult;
 using test::ScratchDir;
 using test::slurp;
 
-const std::string kSrc = DOBSHAPE_SOURCE_DIR;
+using dobshape::test::kSrc;
 
 /// The stdout of `dobshape ARGS` (exit status required 0).
 std::string cli_stdout(const std::string& args, const ScratchDir& dir, const std::string& tag) {
@@ -80,7 +81,7 @@ double table_value(const std::string& md, const std::string& label) {
 constexpr double k4Digits = 5e-4;
 
 /// A printed {"A", "B", "C", "D"[, "Ts"]} as a StateSpace (through the spec parser's "ss" form).
-StateSpace printed_ss(const json& j) { return io::parse_spec(json{{"plant", {{"ss", j}}}}).plant; }
+StateSpace parsed_ss(const json& j) { return io::parse_spec(json{{"plant", {{"ss", j}}}}).plant; }
 
 }  // namespace
 
@@ -212,7 +213,7 @@ TEST_CASE("dobshape report: sections, plain-words reading and numbers agree with
         CHECK(table_value(md, "gamma_min (Eq. 5)") == Approx(res["gamma_min"].get<double>()).epsilon(k4Digits));
         CHECK(table_value(md, "eps_max = 1/gamma_min") == Approx(res["eps_max"].get<double>()).epsilon(k4Digits));
         // the sensitivity peak and S(0), recomputed here from the printed controller and the spec's plant
-        const StateSpace K = printed_ss(res["controller"]);
+        const StateSpace K = parsed_ss(res["controller"]);
         const StateSpace S = output_sensitivity(ds.plant, K);
         const HinfNormResult h = hinf_norm(S);
         REQUIRE(h.ok);

@@ -15,12 +15,13 @@
 #include "matchers.hpp"
 #include "synthesis/ncf.hpp"
 #include "synthesis/ncf_discrete.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using Eigen::MatrixXd;
 
 namespace {
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using dobshape::test::kEps;
 
 /// A deterministic, well-scaled test system (no random generator: same on every platform).
 MatrixXd det_matrix(Eigen::Index r, Eigen::Index c, double seed) {
@@ -148,10 +149,10 @@ TEST_CASE("discrete NCF margin: normalized factors, Hankel and bilinear routes a
     // the bilinear model reproduces the discrete response: G_c(j tan(theta/2)) = G_d(e^{j theta})
     const StateSpace Gc = bilinear_to_continuous(Gd);
     for (double th : {0.01, 0.3, 2.0}) {
-        using cd = std::complex<double>;
-        const cd zz = std::polar(1.0, th), s(0.0, std::tan(0.5 * th));
-        const cd gd = (Gd.D.cast<cd>() + Gd.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(zz * Eigen::MatrixXcd::Identity(2, 2) - Gd.A.cast<cd>()).inverse() * Gd.B.cast<cd>())(0, 0);
-        const cd gc = (Gc.D.cast<cd>() + Gc.C.cast<cd>() * dense::PartialPivLU<MatrixXcd>(s * Eigen::MatrixXcd::Identity(2, 2) - Gc.A.cast<cd>()).inverse() * Gc.B.cast<cd>())(0, 0);
+        using Cd = std::complex<double>;
+        const Cd zz = std::polar(1.0, th), s(0.0, std::tan(0.5 * th));
+        const Cd gd = (Gd.D.cast<Cd>() + Gd.C.cast<Cd>() * dense::PartialPivLU<MatrixXcd>(zz * Eigen::MatrixXcd::Identity(2, 2) - Gd.A.cast<Cd>()).inverse() * Gd.B.cast<Cd>())(0, 0);
+        const Cd gc = (Gc.D.cast<Cd>() + Gc.C.cast<Cd>() * dense::PartialPivLU<MatrixXcd>(s * Eigen::MatrixXcd::Identity(2, 2) - Gc.A.cast<Cd>()).inverse() * Gc.B.cast<Cd>())(0, 0);
         // 2x2 resolvents near a resonance with peak ~1/(2 zeta): 1e-10 relative
         CHECK(std::abs(gd - gc) <= 1e-10 * std::abs(gd));
     }

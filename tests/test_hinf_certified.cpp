@@ -17,13 +17,14 @@
 #include "hinf_random_designs.hpp"
 #include "matchers.hpp"
 #include "lti/interconnect.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using dobshape::test::kEps;
+using dobshape::test::kInf;
 
 /// Rounding allowance of the property test, relative. The reference values are long-double
 /// evaluations of the given realization; hinf_norm evaluates (and certifies) the transfer function
@@ -102,7 +103,7 @@ using dobshape::test::mat;
 
 /// 1/(s^2 + 2 zeta wn s + wn^2) in the scaled form x1' = wn x2, x2' = -wn x1 - 2 zeta wn x2 + u,
 /// y = x1/wn.
-StateSpace second_order(double wn, double zeta) {
+StateSpace scaled_second_order(double wn, double zeta) {
     return StateSpace(mat(2, 2, {0.0, wn, -wn, -2.0 * zeta * wn}), mat(2, 1, {0.0, 1.0}), mat(1, 2, {1.0 / wn, 0.0}),
                       mat(1, 1, {0.0}));
 }
@@ -142,7 +143,7 @@ TEST_CASE("hinf_norm certified: second-order resonance closed form", "[hinf][cer
     for (double wn : {1.0, 1e3, 1e-4}) {
         for (double zeta : {0.5, 0.05, 1e-3, 1e-6}) {
             CAPTURE(wn, zeta);
-            const HinfNormResult r = hinf_norm(second_order(wn, zeta));
+            const HinfNormResult r = hinf_norm(scaled_second_order(wn, zeta));
             REQUIRE(r.ok);
             const double peak = second_order_peak(wn, zeta);
             // The realization's entries (wn, 2 zeta wn, 1/wn) carry one rounding each, which moves
@@ -191,7 +192,7 @@ TEST_CASE("hinf_norm certified: stiff block-diagonal models (poles 1e-6 .. 1e9 r
     const StateSpace slow = first_order(-1e-6, 1e-6, 2.0, 0.0);     // norm 2 at w = 0
     const StateSpace fast = first_order(-1e9, 1e9, 1.5, 0.0);       // norm 1.5 at w = 0
     const double wn = 1e3, zeta = 1e-6;
-    const StateSpace res = second_order(wn, zeta);
+    const StateSpace res = scaled_second_order(wn, zeta);
     const double pk = second_order_peak(wn, zeta);  // 0.5 at 1e3 rad/s
     for (double k3 : {1.0, 10.0}) {                 // resonance below / above the DC gains
         CAPTURE(k3);

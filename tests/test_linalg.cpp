@@ -14,6 +14,7 @@
 #include "linalg/schur.hpp"
 #include "lti/state_space.hpp"
 #include "matchers.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using dobshape::test::IsNear;
@@ -21,7 +22,7 @@ using cd = std::complex<double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using dobshape::test::kEps;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 MatrixXd randn(Index r, Index c, std::mt19937& rng) {

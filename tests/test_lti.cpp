@@ -11,11 +11,12 @@
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
 #include "matchers.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using dobshape::test::IsNear;
 using cd = std::complex<double>;
-static constexpr double kEps = std::numeric_limits<double>::epsilon();
+using dobshape::test::kEps;
 
 namespace {
 // Dense evaluation C (sI - A)^-1 B + D, independent of the library's frequency response.

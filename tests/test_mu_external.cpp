@@ -14,6 +14,7 @@
 #include "mu_helpers.hpp"
 #include "robust/mu.hpp"
 #include "slicot_data.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
@@ -26,7 +27,7 @@ using test::random_complex;
 using test::rank_one_mu;
 using test::scalars;
 
-const std::string kData = std::string(DOBSHAPE_SOURCE_DIR) + "/tests/data/slicot/";
+using dobshape::test::kSlicotData;
 
 /// Every returned upper certificate, re-evaluated by the public routine, gives the bound
 /// (the same evaluation of the same numbers: equal to rounding of nothing, 1e-12 for safety)
@@ -196,7 +197,7 @@ double brute_complex(const MatrixXcd& M) {
 }  // namespace
 
 TEST_CASE("SLICOT AB13MD example: the mixed upper bound equals the printed value", "[mu][slicot]") {
-    const auto t = test::slicot::tokens_after_heading(kData + "AB13MD.dat");
+    const auto t = test::slicot::tokens_after_heading(kSlicotData + "AB13MD.dat");
     std::size_t pos = 0;
     const int n = std::stoi(t[pos++]), m = std::stoi(t[pos++]);
     std::vector<int> nblock, itype;
@@ -217,7 +218,7 @@ TEST_CASE("SLICOT AB13MD example: the mixed upper bound equals the printed value
         s.blocks.push_back({itype[static_cast<std::size_t>(i)] == 1 ? BlockType::RealScalar : BlockType::ComplexFull,
                             nblock[static_cast<std::size_t>(i)]});
     // printed result: "0.4174753408D+02", ten significant digits
-    std::ifstream res(kData + "AB13MD.res");
+    std::ifstream res(kSlicotData + "AB13MD.res");
     std::string line, printed;
     while (std::getline(res, line))
         if (line.find("D+") != std::string::npos || line.find("D-") != std::string::npos) printed = line;

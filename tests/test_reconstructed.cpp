@@ -201,13 +201,13 @@ TEST_CASE("maximal_subsets keeps the sets not contained in another", "[reconstru
         d.ok = true;
         for (int o : os) d.met[static_cast<std::size_t>(o)] = true;
     };
-    set(v[0], {kEps, kQdc});
-    set(v[1], {kEps});           // contained in v[0]
+    set(v[0], {kEpsMax, kQdc});
+    set(v[1], {kEpsMax});           // contained in v[0]
     set(v[2], {kTrack, kRobust});
-    set(v[3], {kEps, kQdc, kQcut});  // contains v[0]
+    set(v[3], {kEpsMax, kQdc, kQcut});  // contains v[0]
     const std::vector<unsigned> m = maximal_subsets(v);
     REQUIRE(m.size() == 2);
-    CHECK(m[0] == ((1u << kEps) | (1u << kQdc) | (1u << kQcut)));
+    CHECK(m[0] == ((1u << kEpsMax) | (1u << kQdc) | (1u << kQcut)));
     CHECK(m[1] == ((1u << kTrack) | (1u << kRobust)));
 }
 

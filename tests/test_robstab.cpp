@@ -26,6 +26,7 @@
 #include "robust/robstab.hpp"
 #include "robust/uncertainty.hpp"
 #include "synthesis/dob.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using json = nlohmann::json;
@@ -33,7 +34,7 @@ using cd = std::complex<double>;
 
 namespace {
 
-const std::string kSrc = DOBSHAPE_SOURCE_DIR;
+using dobshape::test::kSrc;
 
 std::string num(double v) {
     char b[40];

@@ -16,14 +16,15 @@
 #include "linalg/dense.hpp"
 #include "lti/transfer_function.hpp"
 #include "synthesis/ncf.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
-constexpr double kPi = 3.14159265358979323846;
+using dobshape::test::kEps;
+using dobshape::test::kPi;
 
 Poly derivative(const Poly& c, std::size_t k) {
     const std::size_t n = c.size() - 1;

@@ -15,13 +15,14 @@
 #include "synthesis/loop_shaping.hpp"
 #include "synthesis/ncf.hpp"
 #include "verify/checks.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
 
 namespace {
 
-const std::string kData = std::string(DOBSHAPE_SOURCE_DIR) + "/tests/data/slicot/";
+using dobshape::test::kSlicotData;
 
 struct Sb10idCase {
     StateSpace G;
@@ -29,7 +30,7 @@ struct Sb10idCase {
 };
 
 Sb10idCase read_sb10id() {
-    const auto t = test::slicot::tokens_after_heading(kData + "SB10ID.dat");
+    const auto t = test::slicot::tokens_after_heading(kSlicotData + "SB10ID.dat");
     std::size_t pos = 0;
     const Index n = std::stol(t[pos++]), m = std::stol(t[pos++]), np = std::stol(t[pos++]);
     const MatrixXd A = test::slicot::read_rows(t, pos, n, n);
@@ -68,7 +69,7 @@ TEST_CASE("SB10ID example: the optimal controller (FACTOR = 1) matches SLICOT's 
     const Sb10idCase c = read_sb10id();
     REQUIRE(c.factor == 1.0);
     const LoopShapingDesign d = design(c.G, c.factor);
-    const StateSpace Kp = test::slicot::printed_controller(kData + "SB10ID.res");
+    const StateSpace Kp = test::slicot::printed_controller(kSlicotData + "SB10ID.res");
     // SB10ID removes the singular part of the descriptor form: NK = 5 for n = 6.
     CHECK(Kp.nx() == 5);
     CHECK(d.controller_info.removed_order == 1);

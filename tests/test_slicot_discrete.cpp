@@ -23,16 +23,17 @@
 #include "lti/interconnect.hpp"
 #include "synthesis/loop_shaping.hpp"
 #include "synthesis/ncf_discrete.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
 
 namespace {
 
-const std::string kData = std::string(DOBSHAPE_SOURCE_DIR) + "/tests/data/slicot/";
+using dobshape::test::kSlicotData;
 
 std::string read_text(const std::string& name) {
-    std::ifstream f(kData + name);
+    std::ifstream f(kSlicotData + name);
     REQUIRE(f.good());
     std::ostringstream s;
     s << f.rdbuf();

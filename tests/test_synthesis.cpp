@@ -15,10 +15,11 @@
 #include "lti/transfer_function.hpp"
 #include "synthesis/dob.hpp"
 #include "synthesis/loop_shaping.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
-static constexpr double kEps = std::numeric_limits<double>::epsilon();
+using dobshape::test::kEps;
 
 namespace {
 

@@ -13,13 +13,14 @@
 #include "sim/sampled_data.hpp"
 #include "synthesis/dob.hpp"
 #include "time_study.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
 
 namespace {
 
-constexpr double kEps = std::numeric_limits<double>::epsilon();
+using dobshape::test::kEps;
 
 StateSpace first_order(double a, double b) {
     return StateSpace((MatrixXd(1, 1) << -a).finished(), (MatrixXd(1, 1) << b).finished(),

@@ -17,10 +17,12 @@
 #include <string>
 
 #include "case_study.hpp"
+#include "cli_harness.hpp"
 #include "io/result_json.hpp"
 #include "io/spec.hpp"
 #include "lti/interconnect.hpp"
 #include "synthesis/loop_shaping.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using json = nlohmann::json;
@@ -29,13 +31,6 @@ namespace {
 
 constexpr double kCoupling = 0.05;         ///< x–y cross-coupling c (illustrative)
 constexpr double kYResonanceRatio = 1.05;  ///< ωn_y / ωn_x (illustrative)
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 json tf_entry(const TransferFunction& tf, double gain) {
     Poly num = tf.num;
@@ -62,8 +57,9 @@ json two_axis_spec() {
     return j;
 }
 
-const std::string kSrc = DOBSHAPE_SOURCE_DIR;
-const std::string kCli = DOBSHAPE_CLI_PATH;
+using dobshape::test::kCli;
+using dobshape::test::slurp;
+using dobshape::test::kSrc;
 const std::string kSpecPath = kSrc + "/paper_repro/two_axis_spec.json";
 
 }  // namespace

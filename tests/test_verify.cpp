@@ -13,6 +13,7 @@
 #include "lti/interconnect.hpp"
 #include "lti/transfer_function.hpp"
 #include "verify/checks.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using json = nlohmann::json;
@@ -20,7 +21,7 @@ using cd = std::complex<double>;
 
 namespace {
 
-const std::string kSrc = DOBSHAPE_SOURCE_DIR;
+using dobshape::test::kSrc;
 
 /// Coefficients of (s + 1)^n, expanded.
 Poly binomial(int n) {

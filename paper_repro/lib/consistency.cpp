@@ -198,7 +198,7 @@ DesignScore score_design(const DobWeightParams& p, XWeight x, int box_n) {
         return s;
     }
     auto& m = s.met;
-    m[kEps] = s.eps >= kPaperEpsMax - 5e-4;
+    m[kEpsMax] = s.eps >= kPaperEpsMax - 5e-4;
     m[kLdobDc] = std::abs(s.ldob_dc_db - 3.0) <= 0.5;
     m[kLdobBw] = std::abs(s.ldob_bw_hz - 50.0) <= 5.0;
     m[kLxBw] = std::abs(s.lx_bw_hz - 100.0) <= 5.0;

@@ -65,7 +65,7 @@ const XChannel& x_channel(XWeight which);
 
 /// The paper's stated outcomes, in the order of the consistency table.
 enum Outcome : int {
-    kEps = 0,       ///< ε_max(G_s) ≥ 0.626 (−5e-4, printed precision)
+    kEpsMax = 0,    ///< ε_max(G_s) ≥ 0.626 (−5e-4, printed precision)
     kLdobDc,        ///< |L_DOB(0)| = 3 dB ± 0.5
     kLdobBw,        ///< 0 dB crossover of L_DOB 50 Hz ± 5
     kLxBw,          ///< 0 dB crossover of L_x 100 Hz ± 5
