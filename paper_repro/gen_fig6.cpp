@@ -32,9 +32,13 @@ int main(int argc, char** argv) {
 
         // --- the sweep: how the errors depend on the unknown corner --------------------
         const SampledDataLoop inner = sampled_loop(LoopCase::InnerLoop), classical = sampled_loop(LoopCase::Classical);
-        std::string sweep = "# corner sweep of the Fig. 6 disturbance (seed " + std::to_string(kDisturbanceSeed) +
-                            "); steady-state errors max|y-r| for t >= " + f(t_ss, 4) +
-                            " s\n# corner_hz  err_nodob_nm  err_dob_inner_nm  err_dob_classical_nm\n";
+        // built by appends: g++ 12 -O3 with the precompiled header warns (-Warray-bounds, a false
+        // positive of its std::string operator+ inlining) on "literal" + std::to_string(...) + ...
+        std::string sweep = "# corner sweep of the Fig. 6 disturbance (seed ";
+        sweep += std::to_string(kDisturbanceSeed);
+        sweep += "); steady-state errors max|y-r| for t >= ";
+        sweep += f(t_ss, 4);
+        sweep += " s\n# corner_hz  err_nodob_nm  err_dob_inner_nm  err_dob_classical_nm\n";
         std::printf("corner [Hz]   no DOB [nm]   DOB (a) [nm]   DOB (b) [nm]\n");
         constexpr int n_sweep = 25;
         double rel_a0 = 0.0;  // max |e_a/e_0 - 1| over the sweep: does reading (a) lie on the no-DOB curve?
@@ -60,10 +64,12 @@ int main(int argc, char** argv) {
         const std::vector<double>& d = fig7.disturbance;
         double peak = 0.0;
         for (double v : d) peak = std::max(peak, std::abs(v));
-        std::string out = "# Fig. 6 output disturbance: seeded white noise (seed " + std::to_string(kDisturbanceSeed) +
-                          ") through a 2nd-order Butterworth low-pass, corner " + f(fc, 4) +
-                          " Hz (calibrated on the no-DOB 13 nm), scaled to max|d| = 50 nm over 10 s at 40 kHz\n"
-                          "# every 20th sample\n# t_s  d_nm\n";
+        std::string out = "# Fig. 6 output disturbance: seeded white noise (seed ";  // appends: see above
+        out += std::to_string(kDisturbanceSeed);
+        out += ") through a 2nd-order Butterworth low-pass, corner ";
+        out += f(fc, 4);
+        out += " Hz (calibrated on the no-DOB 13 nm), scaled to max|d| = 50 nm over 10 s at 40 kHz\n"
+               "# every 20th sample\n# t_s  d_nm\n";
         for (std::size_t k = 0; k < d.size(); k += 20) {
             char line[64];
             std::snprintf(line, sizeof line, "%.6f %.6f\n", static_cast<double>(k) * sample_time(), d[k] * 1e9);

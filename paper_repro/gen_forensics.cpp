@@ -347,12 +347,14 @@ int main(int argc, char** argv) {
             constexpr double kTwoPiHz = 2.0 * std::numbers::pi;
             const double lo = kTwoPiHz * 0.1, hi = kTwoPiHz * 1e4;  // 0.1 Hz .. 10 kHz [rad/s]
             const StateSpace one = StateSpace::gain(MatrixXd::Identity(1, 1));
+            // emplace_back, not push_back({...}): g++ 12 -O3 with the precompiled header warns
+            // (-Warray-bounds, a false positive) on moving the braced pair's std::string
             std::vector<std::pair<std::string, double>> b;
-            b.push_back({"0 dB crossover of |L|", gain_crossover(L, lo, hi) / kTwoPiHz});
+            b.emplace_back("0 dB crossover of |L|", gain_crossover(L, lo, hi) / kTwoPiHz);
             // |S| = 1/sqrt(2) from below  <=>  |(1 + L)/sqrt(2)| = 1 from above
-            b.push_back({"w_B: |S| reaches -3 dB", gain_crossover(scale(parallel(one, L), 1.0 / std::sqrt(2.0)), lo, hi) / kTwoPiHz});
-            b.push_back({"w_BT: |T| 3 dB below |T(0)|", minus3db_frequency(feedback(L, one, FeedbackSign::Negative)) / kTwoPiHz});
-            b.push_back({"|L| 3 dB below |L(0)|", minus3db_frequency(L) / kTwoPiHz});
+            b.emplace_back("w_B: |S| reaches -3 dB", gain_crossover(scale(parallel(one, L), 1.0 / std::sqrt(2.0)), lo, hi) / kTwoPiHz);
+            b.emplace_back("w_BT: |T| 3 dB below |T(0)|", minus3db_frequency(feedback(L, one, FeedbackSign::Negative)) / kTwoPiHz);
+            b.emplace_back("|L| 3 dB below |L(0)|", minus3db_frequency(L) / kTwoPiHz);
             return b;
         };
         //! [forensics_bandwidth]
