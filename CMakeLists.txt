@@ -35,7 +35,10 @@ if(DOBSHAPE_SANITIZE)
   endif()
 endif()
 
-# Use ccache when the machine has it (optional; not a dependency).
+# Use ccache when the machine has it (optional; not a dependency). -DDOBSHAPE_CCACHE=OFF builds
+# without it on a machine that has it (as a machine without it would: precompiled headers on).
+# (-DDOBSHAPE_CCACHE=DOBSHAPE_CCACHE-NOTFOUND does not: find_program searches again for a value
+# ending in -NOTFOUND.)
 find_program(DOBSHAPE_CCACHE ccache)
 if(DOBSHAPE_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${DOBSHAPE_CCACHE})
@@ -68,9 +71,20 @@ find_package(CLI11 QUIET CONFIG)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # --- the synthesis library: one folder per concept under src/ -------------------
+# Two archives along the layers (README "Layout"): dobshape_core holds core/ up to
+# robust/, sim/, verify/ and report/, everything the paper's case study and its generators use;
+# dobshape adds io/ and export/ (design specs, result files, the design report, firmware export),
+# which only the CLI, the tests and the benchmarks use, and links dobshape_core. So make figures
+# compiles neither io/ nor export/ (README "Build times"). An installed consumer links
+# dobshape::dobshape and gets both.
 file(GLOB_RECURSE DOBSHAPE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/*.cpp)
-add_library(dobshape STATIC ${DOBSHAPE_SOURCES})
+file(GLOB DOBSHAPE_IO_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/src/io/*.cpp ${CMAKE_SOURCE_DIR}/src/export/*.cpp)
+list(REMOVE_ITEM DOBSHAPE_SOURCES ${DOBSHAPE_IO_SOURCES})
+add_library(dobshape_core STATIC ${DOBSHAPE_SOURCES})
+add_library(dobshape::dobshape_core ALIAS dobshape_core)
+add_library(dobshape STATIC ${DOBSHAPE_IO_SOURCES})
 add_library(dobshape::dobshape ALIAS dobshape)
+target_link_libraries(dobshape PUBLIC dobshape_core)
 # The figure style figures/style.gp, compiled in for `dobshape report` (its scripts must not need
 # the repository at run time), so that the paper figures and the report share one style file.
 file(READ ${CMAKE_SOURCE_DIR}/figures/style.gp DOBSHAPE_STYLE_GP)
@@ -78,16 +92,17 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DI
 configure_file(${CMAKE_SOURCE_DIR}/src/io/figure_style.cpp.in ${CMAKE_BINARY_DIR}/generated/figure_style.cpp @ONLY)
 target_sources(dobshape PRIVATE ${CMAKE_BINARY_DIR}/generated/figure_style.cpp)
 # Headers as "synthesis/loop_shaping.hpp": src/ in the build tree, include/dobshape installed.
-target_include_directories(dobshape PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
-                                           $<INSTALL_INTERFACE:include/dobshape>)
-target_compile_features(dobshape PUBLIC cxx_std_20)
-target_link_libraries(dobshape PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_include_directories(dobshape_core PUBLIC $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/src>
+                                                $<INSTALL_INTERFACE:include/dobshape>)
+target_compile_features(dobshape_core PUBLIC cxx_std_20)
+target_link_libraries(dobshape_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_compile_options(dobshape_core PRIVATE ${DOBSHAPE_WARNINGS})
 target_compile_options(dobshape PRIVATE ${DOBSHAPE_WARNINGS})
 # Eigen's own headers trip -Wold-style-cast etc.; mark them as system headers. (Build tree
 # only: an installed consumer gets them from the imported Eigen3::Eigen, which CMake treats as
 # system headers anyway.)
 get_target_property(_eigen_inc Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
-target_include_directories(dobshape SYSTEM PUBLIC $<BUILD_INTERFACE:${_eigen_inc}>)
+target_include_directories(dobshape_core SYSTEM PUBLIC $<BUILD_INTERFACE:${_eigen_inc}>)
 
 # Unity build (README "Build times"): the units of one concept are compiled as one translation
 # unit, so Eigen's products and expression templates that they share are instantiated once per
@@ -109,7 +124,7 @@ set(DOBSHAPE_UNITY_GROUPS
   "robstab:robust/robstab robust/uncertainty"
   "sim:sim/disturbance sim/sampled_data")
 if(DOBSHAPE_UNITY)
-  set_target_properties(dobshape PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
+  set_target_properties(dobshape_core dobshape PROPERTIES UNITY_BUILD ON UNITY_BUILD_MODE GROUP)
   foreach(_group IN LISTS DOBSHAPE_UNITY_GROUPS)
     string(REPLACE ":" ";" _group "${_group}")
     list(GET _group 0 _gname)
@@ -128,7 +143,7 @@ endif()
 file(GLOB DOBSHAPE_PAPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/paper_repro/lib/*.cpp)
 add_library(dobshape_paper STATIC ${DOBSHAPE_PAPER_SOURCES})
 target_include_directories(dobshape_paper PUBLIC ${CMAKE_SOURCE_DIR}/paper_repro/lib)
-target_link_libraries(dobshape_paper PUBLIC dobshape)
+target_link_libraries(dobshape_paper PUBLIC dobshape_core)
 target_compile_options(dobshape_paper PRIVATE ${DOBSHAPE_WARNINGS})
 target_compile_definitions(dobshape_paper PUBLIC
   DOBSHAPE_PAPER_DIR="${CMAKE_SOURCE_DIR}/paper_repro")
@@ -162,7 +177,7 @@ add_dependencies(figure_programs ${_figure_programs})
 enable_testing()
 file(GLOB DOBSHAPE_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/*.cpp)
 add_executable(dobshape_tests ${DOBSHAPE_TEST_SOURCES})
-target_link_libraries(dobshape_tests PRIVATE dobshape_paper Catch2::Catch2)
+target_link_libraries(dobshape_tests PRIVATE dobshape_paper dobshape Catch2::Catch2)
 target_compile_options(dobshape_tests PRIVATE ${DOBSHAPE_WARNINGS})
 # Catch2's own main (the test runner, no test code) at -O1: 37 s of user time instead of 56 s
 # at -O3 (README "Build times"); the test units themselves stay at -O3.
@@ -190,7 +205,7 @@ add_test(NAME layers_check
 # --- benchmarks (make bench), never timed tests -------------------------------------
 file(GLOB DOBSHAPE_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/bench/*.cpp)
 add_executable(dobshape_bench ${DOBSHAPE_BENCH_SOURCES})
-target_link_libraries(dobshape_bench PRIVATE dobshape_paper)
+target_link_libraries(dobshape_bench PRIVATE dobshape_paper dobshape)
 target_compile_options(dobshape_bench PRIVATE ${DOBSHAPE_WARNINGS})
 # Optional: SLICOT's AB13MD as the timing reference of bench/bench_mu.cpp (Debian libslicot-dev).
 # Never needed by the library, the tests or the figures; without it the bench prints the
@@ -204,7 +219,8 @@ endif()
 # --- precompiled headers (the option and the launcher: see the top) -------------------
 if(DOBSHAPE_PCH)
   set(_pch_std <algorithm> <cmath> <complex> <limits> <string> <vector>)
-  target_precompile_headers(dobshape PRIVATE <Eigen/Dense> ${_pch_std})
+  target_precompile_headers(dobshape_core PRIVATE <Eigen/Dense> ${_pch_std})
+  target_precompile_headers(dobshape PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
   target_precompile_headers(dobshape_paper PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
   # The generators and the ledger have the same flags: one header for all of them.
   target_precompile_headers(ledger PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
@@ -234,7 +250,7 @@ add_dependencies(dobshape_bench dobshape_cli)
 # used as -I<prefix>/include/dobshape; Eigen and nlohmann-json come from the system), and the
 # library as a CMake package (find_package(dobshape) -> dobshape::dobshape) and for pkg-config.
 install(TARGETS dobshape_cli RUNTIME DESTINATION bin)
-install(TARGETS dobshape EXPORT dobshapeTargets ARCHIVE DESTINATION lib)
+install(TARGETS dobshape dobshape_core EXPORT dobshapeTargets ARCHIVE DESTINATION lib)
 install(DIRECTORY ${CMAKE_SOURCE_DIR}/src/ DESTINATION include/dobshape FILES_MATCHING PATTERN "*.hpp"
         PATTERN "*_detail.hpp" EXCLUDE)
 include(CMakePackageConfigHelpers)

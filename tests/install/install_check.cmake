@@ -25,7 +25,7 @@ if(NOT rc EQUAL 0)
 endif()
 
 set(cli "${PREFIX}/bin/dobshape")
-foreach(f "${cli}" "${PREFIX}/lib/libdobshape.a" "${PREFIX}/include/dobshape/synthesis/dob.hpp"
+foreach(f "${cli}" "${PREFIX}/lib/libdobshape.a" "${PREFIX}/lib/libdobshape_core.a" "${PREFIX}/include/dobshape/synthesis/dob.hpp"
           "${PREFIX}/include/dobshape/lti/state_space.hpp" "${PREFIX}/lib/cmake/dobshape/dobshapeConfig.cmake"
           "${PREFIX}/lib/cmake/dobshape/dobshapeConfigVersion.cmake" "${PREFIX}/lib/cmake/dobshape/dobshapeTargets.cmake"
           "${PREFIX}/lib/pkgconfig/dobshape.pc")
