@@ -222,11 +222,13 @@ if(DOBSHAPE_PCH)
   target_precompile_headers(dobshape_core PRIVATE <Eigen/Dense> ${_pch_std})
   target_precompile_headers(dobshape PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
   target_precompile_headers(dobshape_paper PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
-  # The generators and the ledger have the same flags: one header for all of them.
-  target_precompile_headers(ledger PRIVATE <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
+  # The generators and the ledger have the case study's flags: they reuse its header, which is
+  # built at the start of the build beside the library's units (a header of their own was built
+  # only after the case study, with one core idle, and every generator waited for it).
+  target_precompile_headers(ledger REUSE_FROM dobshape_paper)
   foreach(src ${DOBSHAPE_GENERATORS})
     get_filename_component(name ${src} NAME_WE)
-    target_precompile_headers(${name} REUSE_FROM ledger)
+    target_precompile_headers(${name} REUSE_FROM dobshape_paper)
   endforeach()
   target_precompile_headers(dobshape_tests PRIVATE <catch2/catch.hpp> <Eigen/Dense> <nlohmann/json.hpp> ${_pch_std})
   # Catch2's main defines CATCH_CONFIG_MAIN before it includes catch.hpp, and is built at -O1.

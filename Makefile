@@ -31,7 +31,11 @@ FIGDIR  := $(BUILD)/figures
 
 # Every paper_repro/gen_*.cpp is a generator; it writes data under $(DATA) and its ledger
 # rows to $(CLAIMS)/<name>.json. Every figures/<fig>.gp renders $(FIGDIR)/<fig>.png/.pdf.
-GENERATORS := $(notdir $(basename $(wildcard paper_repro/gen_*.cpp)))
+# The longest-running generators first (gen_fig9 ~20 s, gen_disturbance_sweep ~10 s, then 6-7 s
+# each), so that the two at a time end together instead of gen_fig9 running alone at the end.
+GEN_LONG   := gen_fig9 gen_disturbance_sweep gen_reconstructed gen_fig6 gen_hypotheses gen_consistency
+GEN_ALL    := $(notdir $(basename $(wildcard paper_repro/gen_*.cpp)))
+GENERATORS := $(filter $(GEN_ALL),$(GEN_LONG)) $(filter-out $(GEN_LONG),$(GEN_ALL))
 GEN_STAMPS := $(addprefix $(CLAIMS)/,$(addsuffix .json,$(GENERATORS)))
 FIG_SCRIPTS := $(filter-out figures/style.gp,$(wildcard figures/*.gp))
 FIG_NAMES  := $(notdir $(basename $(FIG_SCRIPTS)))
