@@ -139,12 +139,26 @@ if(DOBSHAPE_UNITY)
   endforeach()
 endif()
 
+# Optimization by need (README "Build times"): Release is -O3 where the run time is spent (the
+# decompositions, Riccati and Lyapunov solvers, frequency response and H-infinity norm, the
+# synthesis, the mu upper bound, the simulation: -O2 there costs 15 to 35 % in make bench), -O2
+# for code whose run time is negligible or spent in those: the case study, the generators and
+# the ledger (driver code), and the library's units listed here. -O2 compiles them about 15 %
+# faster; every generator's output is byte-identical (compared) and make bench is unchanged
+# within noise (README). Ungrouped files only: a source file with COMPILE_OPTIONS leaves its
+# unity group.
+set(DOBSHAPE_DRIVER_OPT $<$<CONFIG:Release>:-O2>)
+set_source_files_properties(
+  ${CMAKE_SOURCE_DIR}/src/robust/mu_lower.cpp      # mu lower bounds: ~4 % of a mu sweep (perf)
+  ${CMAKE_SOURCE_DIR}/src/robust/mu_lower_scalar.cpp
+  PROPERTIES COMPILE_OPTIONS "${DOBSHAPE_DRIVER_OPT}")
+
 # --- the paper's case study, defined once -----------------------------------------
 file(GLOB DOBSHAPE_PAPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/paper_repro/lib/*.cpp)
 add_library(dobshape_paper STATIC ${DOBSHAPE_PAPER_SOURCES})
 target_include_directories(dobshape_paper PUBLIC ${CMAKE_SOURCE_DIR}/paper_repro/lib)
 target_link_libraries(dobshape_paper PUBLIC dobshape_core)
-target_compile_options(dobshape_paper PRIVATE ${DOBSHAPE_WARNINGS})
+target_compile_options(dobshape_paper PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_DRIVER_OPT})
 target_compile_definitions(dobshape_paper PUBLIC
   DOBSHAPE_PAPER_DIR="${CMAKE_SOURCE_DIR}/paper_repro")
 
@@ -154,13 +168,13 @@ foreach(src ${DOBSHAPE_GENERATORS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dobshape_paper)
-  target_compile_options(${name} PRIVATE ${DOBSHAPE_WARNINGS})
+  target_compile_options(${name} PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_DRIVER_OPT})
 endforeach()
 
 # The ledger checker: merges the generators' claims and compares verdicts.
 add_executable(ledger ${CMAKE_SOURCE_DIR}/paper_repro/ledger_main.cpp)
 target_link_libraries(ledger PRIVATE dobshape_paper)
-target_compile_options(ledger PRIVATE ${DOBSHAPE_WARNINGS})
+target_compile_options(ledger PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_DRIVER_OPT})
 
 # What make figures builds, as one target: built in one make invocation, so -j2 links the
 # generators side by side and the library's dependencies are checked once, not once per
