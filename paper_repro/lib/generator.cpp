@@ -1,5 +1,7 @@
 #include "generator.hpp"
 
+#include <malloc.h>
+
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -61,6 +63,16 @@ void GeneratorContext::write_data(const std::string& name, const std::string& te
 }
 
 int run_generator(int argc, char** argv, const std::string& name, const std::function<void(GeneratorContext&)>& body) {
+#if defined(__GLIBC__)
+    // The simulations allocate and free signal buffers of a few MB each (400 000 samples at
+    // 40 kHz). glibc serves blocks that large from mmap and unmaps them on free, so every
+    // simulation faulted its pages in again: a third of gen_disturbance_sweep's run time and half
+    // of gen_fig6's was the kernel's (README "Build times"). Kept in the heap instead: blocks up
+    // to 32 MB (the largest threshold glibc accepts on 64-bit) from the heap, trimmed above 1 GB.
+    // Where the memory comes from changes no number (the outputs are byte-identical).
+    mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);
+    mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+#endif
     GeneratorContext ctx;
     std::string claims_path;
     for (int i = 1; i < argc; ++i) {
