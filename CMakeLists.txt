@@ -143,13 +143,14 @@ endif()
 # decompositions, Riccati and Lyapunov solvers, frequency response and H-infinity norm, the
 # synthesis, the mu upper bound, the simulation: -O2 there costs 15 to 35 % in make bench), -O2
 # for code whose run time is negligible or spent in those: the case study, the generators and
-# the ledger (driver code), and the library's units listed here. -O2 compiles them about 15 %
+# the ledger (driver code), and the library's units listed here. -O2 compiles them 10 to 20 %
 # faster; every generator's output is byte-identical (compared) and make bench is unchanged
-# within noise (README). Ungrouped files only: a source file with COMPILE_OPTIONS leaves its
-# unity group.
+# within noise (README). lti/hidden_modes.cpp, report/ledger.cpp and verify/checks.cpp were
+# tried at -O2 too and stay at -O3: the CLI's design benchmark moved. Ungrouped files only: a
+# source file with COMPILE_OPTIONS leaves its unity group.
 set(DOBSHAPE_DRIVER_OPT $<$<CONFIG:Release>:-O2>)
 set_source_files_properties(
-  ${CMAKE_SOURCE_DIR}/src/robust/mu_lower.cpp      # mu lower bounds: ~4 % of a mu sweep (perf)
+  ${CMAKE_SOURCE_DIR}/src/robust/mu_lower.cpp      # mu lower bounds: a few % of a mu sweep (perf)
   ${CMAKE_SOURCE_DIR}/src/robust/mu_lower_scalar.cpp
   PROPERTIES COMPILE_OPTIONS "${DOBSHAPE_DRIVER_OPT}")
 
