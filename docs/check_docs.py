@@ -179,6 +179,7 @@ class Chromium:
         return m.get("result", {})
 
     def forget_events(self, session):
+        """Drops the events of a closed page's session (nobody waits for them any more)."""
         with self.cond:
             self.events = [m for m in self.events if m.get("sessionId") != session]
 
@@ -201,18 +202,19 @@ class Chromium:
 
     def render(self, url, shot, settle_s=SETTLE_S):
         """Opens url at WIDTH x 1000, waits until the page has measured its height (after MathJax's
-        queue: docs/build_pages.py), returns (dom, height, shot written), the screenshot taken in
-        a viewport as tall as the page (capped at MAX_SHOT_PX)."""
+        queue: docs/build_pages.py), writes the screenshot to shot, taken in a viewport as tall as
+        the page (capped at MAX_SHOT_PX), and returns (dom, height); height is None when the page
+        never measured itself."""
         # A browser context of its own per page: pages of one context (all file://) share one
         # renderer process, whose main thread would typeset them one after the other.
         context = self.send("Target.createBrowserContext", {"disposeOnDetach": True})["browserContextId"]
         target = self.send("Target.createTarget", {"url": "about:blank", "browserContextId": context})["targetId"]
+        session = None
         try:
             session = self.send("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
             metrics = {"width": WIDTH, "height": 1000, "deviceScaleFactor": 1, "mobile": False}
             self.send("Emulation.setDeviceMetricsOverride", metrics, session)
             self.send("Page.enable", {}, session)
-            self.forget_events(session)
             nav = self.send("Page.navigate", {"url": url}, session)
             if "errorText" in nav:
                 raise ChromiumError("could not open %s: %s" % (url, nav["errorText"]))
@@ -250,6 +252,8 @@ class Chromium:
                 self.send("Target.disposeBrowserContext", {"browserContextId": context})
             except ChromiumError:
                 pass
+            if session:
+                self.forget_events(session)
 
 
 def visible_text(dom):
@@ -285,8 +289,13 @@ def main():
         return 1
     try:
         browser = Chromium(a.chromium)
+    except OSError as e:
+        print("docs-check: Chromium cannot be run: %s" % e, file=sys.stderr)
+        return 2
+    try:
         browser.send("Browser.getVersion", timeout=30)
     except (ChromiumError, OSError) as e:
+        browser.close()
         print("docs-check: Chromium cannot be run: %s" % e, file=sys.stderr)
         return 2
     try:
@@ -295,14 +304,18 @@ def main():
         browser.close()
 
 
+def page_paths(a, label, fname):
+    """The page's html file and its screenshot, as absolute paths."""
+    return os.path.abspath(os.path.join(a.html, fname)), os.path.join(os.path.abspath(a.shots), label + ".png")
+
+
 def check_pages(a, pages, browser, failures, notes):
     # PARALLEL pages at a time, in tabs of the one Chromium; the checks below read the
     # results in page order.
     pool = ThreadPoolExecutor(max_workers=PARALLEL)
     rendered = {}
     for label, fname, _, _ in pages:
-        path = os.path.abspath(os.path.join(a.html, fname))
-        shot = os.path.join(os.path.abspath(a.shots), label + ".png")
+        path, shot = page_paths(a, label, fname)
         if os.path.exists(shot):
             os.remove(shot)
         if os.path.isfile(path):
@@ -315,15 +328,14 @@ def check_pages(a, pages, browser, failures, notes):
 
 def check_rendered(a, pages, rendered, failures, notes):
     for label, fname, has_fig, src_name in pages:
-        path = os.path.abspath(os.path.join(a.html, fname))
+        path, shot = page_paths(a, label, fname)
         if not os.path.isfile(path):
             failures.append("%s: %s was not generated" % (label, fname))
             continue
         raw = open(path, encoding="utf-8").read()
-        shot = os.path.join(os.path.abspath(a.shots), label + ".png")
         try:
             dom, height = rendered[label].result()
-        except ChromiumError as e:
+        except (ChromiumError, OSError) as e:
             failures.append("%s: chromium failed: %s" % (label, e))
             continue
         if "<html" not in dom.lower():
