@@ -148,18 +148,18 @@ endif()
 # within noise (README). lti/hidden_modes.cpp, report/ledger.cpp and verify/checks.cpp were
 # tried at -O2 too and stay at -O3: the CLI's design benchmark moved. Ungrouped files only: a
 # source file with COMPILE_OPTIONS leaves its unity group.
-set(DOBSHAPE_DRIVER_OPT $<$<CONFIG:Release>:-O2>)
+set(DOBSHAPE_O2_BY_NEED $<$<CONFIG:Release>:-O2>)
 set_source_files_properties(
   ${CMAKE_SOURCE_DIR}/src/robust/mu_lower.cpp      # mu lower bounds: a few % of a mu sweep (perf)
   ${CMAKE_SOURCE_DIR}/src/robust/mu_lower_scalar.cpp
-  PROPERTIES COMPILE_OPTIONS "${DOBSHAPE_DRIVER_OPT}")
+  PROPERTIES COMPILE_OPTIONS "${DOBSHAPE_O2_BY_NEED}")
 
 # --- the paper's case study, defined once -----------------------------------------
 file(GLOB DOBSHAPE_PAPER_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/paper_repro/lib/*.cpp)
 add_library(dobshape_paper STATIC ${DOBSHAPE_PAPER_SOURCES})
 target_include_directories(dobshape_paper PUBLIC ${CMAKE_SOURCE_DIR}/paper_repro/lib)
 target_link_libraries(dobshape_paper PUBLIC dobshape_core)
-target_compile_options(dobshape_paper PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_DRIVER_OPT})
+target_compile_options(dobshape_paper PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_O2_BY_NEED})
 target_compile_definitions(dobshape_paper PUBLIC
   DOBSHAPE_PAPER_DIR="${CMAKE_SOURCE_DIR}/paper_repro")
 
@@ -169,13 +169,13 @@ foreach(src ${DOBSHAPE_GENERATORS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE dobshape_paper)
-  target_compile_options(${name} PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_DRIVER_OPT})
+  target_compile_options(${name} PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_O2_BY_NEED})
 endforeach()
 
 # The ledger checker: merges the generators' claims and compares verdicts.
 add_executable(ledger ${CMAKE_SOURCE_DIR}/paper_repro/ledger_main.cpp)
 target_link_libraries(ledger PRIVATE dobshape_paper)
-target_compile_options(ledger PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_DRIVER_OPT})
+target_compile_options(ledger PRIVATE ${DOBSHAPE_WARNINGS} ${DOBSHAPE_O2_BY_NEED})
 
 # What make figures builds, as one target: built in one make invocation, so -j2 links the
 # generators side by side and the library's dependencies are checked once, not once per

@@ -389,7 +389,7 @@ TEST_CASE("mixed upper bound equals SLICOT AB13MD's on seeded random problems", 
     // computed for each (see tests/data/mu/README.md). Both compute the same D-G bound; ours
     // was measured within 4.2e-9 relative of AB13MD's on such problems (either side: both stop
     // short of the infimum by their own tolerances), so 1e-7, 25x that
-    std::ifstream in(std::string(DOBSHAPE_SOURCE_DIR) + "/tests/data/mu/ab13md_random.txt");
+    std::ifstream in(test::kSrc + "/tests/data/mu/ab13md_random.txt");
     REQUIRE(in.good());
     std::string line;
     int cases = 0;

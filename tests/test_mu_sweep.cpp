@@ -12,6 +12,7 @@
 #include "analysis/freqresp.hpp"
 #include "robust/mu.hpp"
 #include "robust/uncertainty.hpp"
+#include "test_constants.hpp"
 
 using namespace dobshape;
 using cd = std::complex<double>;
@@ -68,7 +69,7 @@ double ray_crossing(const StateSpace& M, double& w_cross) {
 }
 
 const StateSpace& reconstructed_M() {
-    static const StateSpace M = read_ss(std::string(DOBSHAPE_SOURCE_DIR) + "/tests/data/mu/reconstructed_M.txt");
+    static const StateSpace M = read_ss(test::kSrc + "/tests/data/mu/reconstructed_M.txt");
     return M;
 }
 
